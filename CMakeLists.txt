@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+
+# Options a user or CI sets; everything else follows from them.
+option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
+set(PENUMBRA_CUDA "AUTO" CACHE STRING "Build the CUDA back end: AUTO (when nvcc is found), ON or OFF")
+set_property(CACHE PENUMBRA_CUDA PROPERTY STRINGS AUTO ON OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(cmake/PenumbraCuda.cmake)
+include(cmake/PenumbraTarget.cmake)
+include(GNUInstallDirs)
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's
+# headers are not installed; we use no OpenCV, so drop include paths that do
+# not exist rather than pull in OpenCV for nothing.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_includes EXCLUDE REGEX "opencv")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(assimp REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(raytrace)
+add_subdirectory(cuda)
+add_subdirectory(tools)
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)

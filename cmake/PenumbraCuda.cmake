@@ -1,0 +1,23 @@
+# CUDA is built whenever nvcc is there (PENUMBRA_CUDA=AUTO), so CI without a
+# GPU still compiles every kernel; OFF builds the CPU engine alone.
+set(PENUMBRA_HAVE_CUDA OFF)
+if(NOT PENUMBRA_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  if(NOT CMAKE_CUDA_COMPILER AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES 90)  # Hopper (H100/H200): the device machine's cards
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 20)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    find_package(CUDAToolkit REQUIRED)
+    set(PENUMBRA_HAVE_CUDA ON)
+  elseif(PENUMBRA_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "PENUMBRA_CUDA=ON but no CUDA compiler was found; install the CUDA toolkit or pass -DPENUMBRA_CUDA=OFF")
+  endif()
+endif()
+message(STATUS "Penumbra: CUDA back end ${PENUMBRA_HAVE_CUDA}")

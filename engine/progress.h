@@ -1,0 +1,38 @@
+#pragma once
+// Progress of long work: a bar with percent, rate and time left on a
+// terminal (stderr), nothing at all when stderr is not a terminal. Safe to
+// advance from many threads; redraws at most ten times a second.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace penumbra {
+
+class Progress {
+ public:
+  /// `unit` names what is counted ("tiles", "rows"); `enabled` false forces quiet.
+  Progress(std::string label, std::uint64_t total, std::string unit, bool enabled = true);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void advance(std::uint64_t n = 1);
+  void finish();
+  static bool stderrIsTerminal();
+
+ private:
+  void draw(bool final);
+
+  std::string label_, unit_;
+  std::uint64_t total_;
+  std::atomic<std::uint64_t> done_{0};
+  bool enabled_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::atomic<std::int64_t> lastDrawNs_{0};
+  std::mutex drawMutex_;
+};
+
+}  // namespace penumbra

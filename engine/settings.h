@@ -1,0 +1,35 @@
+#pragma once
+// The `render` and `radiosity` sections of a scene file. Command-line flags
+// override them; the defaults here are the documented defaults.
+#include <cstdint>
+#include <string>
+
+namespace penumbra {
+
+enum class FilterKind { Box, Tent, Gaussian, Mitchell };
+
+struct RenderSettings {
+  int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
+  int maxDepth = 8;          // bounces: 0 shows only what primary rays see
+  std::uint64_t seed = 1;    // every random choice flows from it
+  std::string integrator = "raycast";
+  float minWeight = 0.001f;  // ray-tree branches below this throughput are not traced
+  int lightSamples = 1;      // shadow rays per area light per shading point
+  FilterKind filter = FilterKind::Gaussian;
+  float filterRadius = 1.5f;  // pixels
+  float exposure = 0.0f;      // stops, applied when writing display-referred images
+  std::string toneMap = "clamp";  // clamp | reinhard | aces, for .png/.jpg
+};
+
+struct RadiositySettings {
+  double maxElementArea = 0.0;   // scene units^2; 0 means "no subdivision by area"
+  double maxElementEdge = 0.0;   // scene units; 0 means "no subdivision by edge length"
+  std::string formFactors = "hemicube";  // hemicube | raycast | analytic
+  int hemicubeResolution = 256;  // pixels along the top face's edge
+  int raycastSamples = 16;       // sample pairs per element pair
+  std::string solver = "jacobi";  // jacobi | gauss-seidel | southwell
+  double tolerance = 1e-4;       // relative residual at which to stop
+  int maxIterations = 1000;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,3 @@
+penumbra_library(raytrace
+  PUBLIC_DEPS penumbra::engine
+  PRIVATE_DEPS embree TBB::tbb spdlog::spdlog fmt::fmt)

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per library folder; tests/<folder>/<unit>_test.cpp mirrors <folder>/<unit>.cpp.
+function(penumbra_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${folder}_tests ${sources})
+  target_link_libraries(${folder}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${folder}_tests PRIVATE
+    PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PENUMBRA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    PENUMBRA_CLI="$<TARGET_FILE:penumbra>")
+  penumbra_warnings(${folder}_tests)
+  gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+penumbra_test_suite(engine penumbra::engine nlohmann_json::nlohmann_json)
+penumbra_test_suite(raytrace penumbra::raytrace embree TBB::tbb)
+penumbra_test_suite(cuda penumbra::cuda penumbra::raytrace)
+penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests penumbra)
+endif()
