@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of the `penumbra` program. Each registers its flags on the
+// CLI11 app and runs by calling the library; none holds engine logic.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace penumbra::cli {
+
+/// What a subcommand leaves for main(): run it after parsing, get the exit status.
+using Runner = std::function<int()>;
+
+Runner addRenderCommand(CLI::App& app);
+Runner addInfoCommand(CLI::App& app);
+
+/// Prints "penumbra: error: <message>" once on stderr; returns the exit status for errors.
+int reportError(const std::string& message);
+
+}  // namespace penumbra::cli

@@ -1,0 +1,116 @@
+// `penumbra render SCENE -o OUT`: load, render, write the image and the figures.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/atomic_file.h"
+#include "engine/diagnostics.h"
+#include "engine/image_io.h"
+#include "engine/progress.h"
+#include "engine/scene_loader.h"
+#include "raytrace/renderer.h"
+#include "tools/penumbra/commands.h"
+
+namespace penumbra::cli {
+namespace {
+
+struct RenderArgs {
+  std::string scene;
+  std::string output;
+  std::optional<std::string> integrator;
+  std::optional<int> spp;
+  std::optional<int> maxDepth;
+  std::optional<std::uint64_t> seed;
+  std::optional<float> minWeight;
+  std::optional<float> exposure;
+  std::optional<std::string> toneMap;
+  int threads = 0;
+  std::string device = "cpu";
+  std::string statsFile;
+  bool quiet = false;
+  bool exrFloat = false;
+};
+
+/// Flags override the scene's `render` section, field by field.
+void applyOverrides(const RenderArgs& a, RenderSettings& s) {
+  if (a.integrator) s.integrator = *a.integrator;
+  if (a.spp) s.spp = *a.spp;
+  if (a.maxDepth) s.maxDepth = *a.maxDepth;
+  if (a.seed) s.seed = *a.seed;
+  if (a.minWeight) s.minWeight = *a.minWeight;
+  if (a.exposure) s.exposure = *a.exposure;
+  if (a.toneMap) s.toneMap = *a.toneMap;
+}
+
+int runRender(const RenderArgs& a) {
+  Diagnostics diagnostics;
+  Result<Scene> loaded = loadScene(a.scene, diagnostics);
+  diagnostics.flush();
+  if (!loaded) return reportError(loaded.error().message);
+  Scene& scene = loaded.value();
+
+  if (a.device == "cuda")
+    return reportError("--device cuda: the GPU renderer is not part of this build yet; use --device cpu");
+
+  RenderOptions options;
+  options.settings = scene.render;
+  applyOverrides(a, options.settings);
+  options.threads = a.threads;
+  options.showProgress = !a.quiet && Progress::stderrIsTerminal();
+
+  Result<RenderOutput> rendered = render(scene, options);
+  if (!rendered) return reportError(rendered.error().message);
+  RenderOutput& out = rendered.value();
+
+  ImageMetadata meta;
+  meta.spp = options.settings.spp;
+  meta.renderSeconds = out.stats.number("render.seconds");
+  meta.seed = options.settings.seed;
+  meta.scene = std::filesystem::path(a.scene).filename().string();
+  meta.integrator = options.settings.integrator;
+  DisplayOptions display;
+  display.exposure = options.settings.exposure;
+  display.toneMap = options.settings.toneMap;
+  display.exrFloat = a.exrFloat;
+  if (Status s = writeImage(a.output, out.image, meta, display); !s) return reportError(s.message());
+
+  out.stats.set("scene.file", a.scene);
+  out.stats.set("output.file", a.output);
+  out.stats.set("device", std::string("cpu"));
+  if (!a.statsFile.empty()) {
+    if (Status s = writeTextAtomically(a.statsFile, out.stats.toJson()); !s) return reportError(s.message());
+  }
+  if (!a.quiet) fmt::print("{}", out.stats.summary());
+  fmt::print("wrote {} ({}x{}, {} spp)\n", a.output, out.image.width, out.image.height, options.settings.spp);
+  return 0;
+}
+
+}  // namespace
+
+Runner addRenderCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to an image");
+  cmd->add_option("scene", args->scene, "Scene file (penumbra/1 JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output,
+                  "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, .pfm")
+      ->required();
+  cmd->add_option("--integrator", args->integrator, "raycast (more with later modules)");
+  cmd->add_option("--spp", args->spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--max-depth", args->maxDepth, "Bounces: 0 shows only what primary rays see")->check(CLI::Range(0, 1024));
+  cmd->add_option("--min-weight", args->minWeight, "Ray-tree branches below this throughput are not traced")
+      ->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--threads", args->threads, "Worker threads; 0 uses every core")->check(CLI::Range(0, 4096));
+  cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--seed", args->seed, "Seed of every random choice");
+  cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file");
+  cmd->add_option("--exposure", args->exposure, "Exposure in stops for .png/.jpg");
+  cmd->add_option("--tonemap", args->toneMap, "Tone mapping for .png/.jpg")->check(CLI::IsMember({"clamp", "reinhard", "aces"}));
+  cmd->add_flag("--exr-float", args->exrFloat, "Write 32-bit float EXR instead of half");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary");
+  return [args] { return runRender(*args); };
+}
+
+}  // namespace penumbra::cli
