@@ -3,6 +3,7 @@
 #include "engine/hostdevice.h"
 
 #if defined(__CUDACC__)
+#include <cuda.h>  // CUDA_VERSION: GLM_FORCE_CUDA makes GLM read it without including it, and nvcc defines none
 #define GLM_FORCE_CUDA
 #endif
 #define GLM_FORCE_XYZW_ONLY

@@ -7,8 +7,14 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 namespace penumbra {
+
+/// The bar's text, "render  [#######.....]  62%  1520 tiles/s  ETA 0:03",
+/// or with `final` "render  [############]  100%  1520 tiles/s  done in 12.3 s".
+std::string formatProgressLine(std::string_view label, std::uint64_t done, std::uint64_t total, std::string_view unit,
+                               double elapsedSeconds, bool final);
 
 class Progress {
  public:

@@ -1,5 +1,7 @@
 #include "engine/scene.h"
 
+#include "engine/shape_intersect.h"
+
 namespace penumbra {
 
 double Polygon::area() const {
@@ -28,23 +30,7 @@ Bounds3 Scene::bounds() const {
     for (const Vec3& v : p.vertices) b.extend(v);
   for (const ShapeInstance& s : shapes) {
     if (s.shape.kind == ShapeKind::Plane) continue;  // unbounded; it would swallow the rest
-    const Shape& sh = s.shape;
-    Bounds3 local;
-    switch (sh.kind) {
-      case ShapeKind::Sphere: local = {sh.sphere.center - Vec3(sh.sphere.radius), sh.sphere.center + Vec3(sh.sphere.radius)}; break;
-      case ShapeKind::Box: local = {sh.box.lower, sh.box.upper}; break;
-      case ShapeKind::Cylinder:
-        local = {glm::min(sh.cylinder.base, sh.cylinder.top) - Vec3(sh.cylinder.radius),
-                 glm::max(sh.cylinder.base, sh.cylinder.top) + Vec3(sh.cylinder.radius)};
-        break;
-      case ShapeKind::Cone: {
-        const float r = glm::max(sh.cone.baseRadius, sh.cone.topRadius);
-        local = {glm::min(sh.cone.base, sh.cone.top) - Vec3(r), glm::max(sh.cone.base, sh.cone.top) + Vec3(r)};
-        break;
-      }
-      case ShapeKind::Plane: break;
-    }
-    b.extend(s.worldFromObject.bounds(local));
+    b.extend(s.worldFromObject.bounds(shapeBounds(s.shape)));
   }
   return b;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/camera.h"
+#include "engine/csg_tree.h"
 #include "engine/light.h"
 #include "engine/material.h"
 #include "engine/mesh.h"
@@ -59,6 +60,7 @@ struct Scene {
   std::vector<MeshInstance> meshInstances;
   std::vector<ShapeInstance> shapes;
   std::vector<Polygon> polygons;
+  std::vector<CsgTree> csgs;
   Lights lights;
 
   std::optional<MaterialId> findMaterial(const std::string& name) const;

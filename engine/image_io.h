@@ -1,0 +1,47 @@
+#pragma once
+// Reading and writing images through OpenImageIO. The format follows the
+// file's extension:
+//   .exr          linear, half floats (or 32-bit floats), with the run's metadata
+//   .hdr, .pfm    linear, 32-bit floats (.hdr stores them as shared-exponent RGBE)
+//   .png, .jpg    8-bit sRGB, after exposure and tone mapping
+// Writes are atomic (engine/atomic_file.h): the file appears whole or not at all.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "engine/image.h"
+#include "engine/status.h"
+
+namespace penumbra {
+
+/// What produced an image; stored as penumbra:* attributes in .exr files.
+struct ImageMetadata {
+  int spp = 0;
+  double renderSeconds = 0;
+  std::uint64_t seed = 0;
+  std::string scene;       // the scene file, as given on the command line
+  std::string integrator;  // raycast | whitted | path | radiosity | hybrid
+};
+
+/// How linear radiance becomes display values; used by .png and .jpg only.
+struct DisplayOptions {
+  float exposure = 0;              // stops: +1 doubles the radiance before tone mapping
+  std::string toneMap = "clamp";   // clamp | reinhard | aces (engine/tonemap.h)
+  bool exrFullFloat = false;       // .exr: 32-bit float channels instead of half (2x the size)
+};
+
+/// The extensions writeImage and readImage know, for messages: ".exr, .hdr, ...".
+std::string supportedImageExtensions();
+
+/// Writes `image` to `file`, in the format its extension names. Non-finite
+/// pixels are counted and reported through the log; display formats (and
+/// .hdr, whose RGBE can not hold them) write them as 0.
+Status writeImage(const std::filesystem::path& file, const Image& image, const ImageMetadata& metadata = {},
+                  const DisplayOptions& display = {});
+
+/// Reads the formats above (and whatever else OpenImageIO reads) as linear
+/// RGB: 8-bit sRGB files are decoded, a grey channel is repeated, alpha and
+/// further channels are dropped.
+Result<Image> readImage(const std::filesystem::path& file);
+
+}  // namespace penumbra
