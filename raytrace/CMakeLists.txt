@@ -1,3 +1,3 @@
 penumbra_library(raytrace
-  PUBLIC_DEPS penumbra::engine
+  PUBLIC_DEPS penumbra::engine penumbra::csg
   PRIVATE_DEPS embree TBB::tbb spdlog::spdlog fmt::fmt)

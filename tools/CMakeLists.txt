@@ -1,6 +1,6 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/penumbra/*.cpp)
 add_executable(penumbra ${cli_sources})
-target_link_libraries(penumbra PRIVATE penumbra::raytrace penumbra::cuda CLI11::CLI11 spdlog::spdlog fmt::fmt)
+target_link_libraries(penumbra PRIVATE penumbra::raytrace penumbra::radiosity penumbra::cuda CLI11::CLI11 spdlog::spdlog fmt::fmt)
 penumbra_warnings(penumbra)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

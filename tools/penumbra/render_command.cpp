@@ -74,7 +74,7 @@ int runRender(const RenderArgs& a) {
   DisplayOptions display;
   display.exposure = options.settings.exposure;
   display.toneMap = options.settings.toneMap;
-  display.exrFloat = a.exrFloat;
+  display.exrFullFloat = a.exrFloat;
   if (Status s = writeImage(a.output, out.image, meta, display); !s) return reportError(s.message());
 
   out.stats.set("scene.file", a.scene);

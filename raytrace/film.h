@@ -1,0 +1,78 @@
+#pragma once
+// The film: weighted sums of radiance per pixel, kept per tile while the tile
+// renders and resolved into the image when it is done. Every sample belongs to
+// exactly one pixel (raytrace/filter.h), so tiles touch disjoint pixels and
+// need no locks; each pixel's samples are added in the same order whatever
+// thread renders them, so the image is bit-identical for any thread count.
+//
+// A pixel is sum(w L) / sum(w), the sums in double: for an image of constant
+// radiance L the quotient rounds back to L exactly, for every filter, negative
+// Mitchell weights included.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "engine/image.h"
+
+namespace penumbra {
+
+/// A rectangle of pixels [x0, x1) x [y0, y1), in image coordinates.
+struct TileRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+/// The accumulators of one tile's pixels.
+class FilmTile {
+ public:
+  FilmTile() = default;
+  explicit FilmTile(const TileRect& rect) { reset(rect); }
+  /// Starts over on another rectangle, keeping the allocation.
+  void reset(const TileRect& rect);
+
+  const TileRect& rect() const { return rect_; }
+  /// Adds a sample of pixel (x, y), which must lie in the tile. Samples with
+  /// NaN or infinite radiance or weight are counted and dropped, so that one
+  /// bad path can not blacken or whiten a pixel.
+  void addSample(int x, int y, const Rgb& radiance, float weight) {
+    if (!isFinite(radiance) || !std::isfinite(weight)) {
+      ++rejectedSamples_;
+      return;
+    }
+    const std::size_t i = std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
+    weightedSum_[i] += DVec3(radiance) * double(weight);
+    weightSum_[i] += double(weight);
+  }
+  /// The pixel's value: the weighted mean of its samples; black when the weights sum to zero.
+  Rgb pixel(int x, int y) const;
+  std::uint64_t rejectedSamples() const { return rejectedSamples_; }
+
+ private:
+  TileRect rect_;
+  std::vector<DVec3> weightedSum_;
+  std::vector<double> weightSum_;
+  std::uint64_t rejectedSamples_ = 0;
+};
+
+class Film {
+ public:
+  Film(int width, int height) : image_(width, height) {}
+
+  int width() const { return image_.width; }
+  int height() const { return image_.height; }
+  /// Tiles of at most `size` x `size` pixels covering the image, row by row.
+  std::vector<TileRect> tiles(int size) const;
+  /// Writes the tile's resolved pixels. Tiles are disjoint, so threads may
+  /// write different tiles at the same time.
+  void writeTile(const FilmTile& tile);
+  const Image& image() const { return image_; }
+  Image takeImage() { return std::move(image_); }
+
+ private:
+  Image image_;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,60 @@
+#pragma once
+// Pixel reconstruction filters, applied the pbrt-v4 way: instead of splatting
+// every sample onto all the pixels under the filter, each pixel draws its
+// sample positions from the filter's own distribution and weighs each by
+// f/pdf. A sample then belongs to one pixel only, so tiles never share a
+// pixel and the image does not depend on how tiles are spread over threads.
+//
+// All four filters are separable, f(x, y) = f(x) f(y), so each axis is
+// sampled by its own inverse CDF: a stratified u in [0,1)^2 stays stratified
+// over the filter's support.
+//
+//   filter    f(x) on |x| <= r                                  sampled by
+//   box       1                                                 u mapped to [-r, r]
+//   tent      r - |x|                                           its exact inverse CDF
+//   gaussian  exp(-x^2 / 2s^2) - exp(-r^2 / 2s^2), s = r / 3    a table of |f|
+//   mitchell  Mitchell-Netravali (B = C = 1/3) of 2x / r        a table of |f|; its negative
+//                                                               lobes give negative weights
+#include <vector>
+
+#include "engine/math.h"
+#include "engine/settings.h"
+#include "engine/status.h"
+
+namespace penumbra {
+
+struct FilterSample {
+  Vec2 offset;   // from the pixel centre, in pixels, within [-r, r]^2
+  float weight;  // f / pdf, scaled so that its expected value is 1
+};
+
+class Filter {
+ public:
+  /// Refuses radii that are not positive and finite.
+  static Result<Filter> make(FilterKind kind, float radius);
+
+  FilterKind kind() const { return kind_; }
+  float radius() const { return radius_; }
+  /// The filter's value along one axis; zero outside [-radius, radius].
+  float evaluate1D(float x) const;
+  float evaluate(Vec2 p) const { return evaluate1D(p.x) * evaluate1D(p.y); }
+  /// A position drawn from the filter's distribution for u in [0,1)^2.
+  FilterSample sample(Vec2 u) const;
+
+ private:
+  Filter(FilterKind kind, float radius);
+  void tabulate();
+  float sample1D(float u, float& weight) const;
+
+  FilterKind kind_;
+  float radius_;
+  // The tabulated filters: |f| in equal bins over [-r, r] and its normalised CDF.
+  std::vector<float> binValues_;
+  std::vector<float> cdf_;
+  float binWeightScale_ = 1.0f;  // turns f / |f_bin| into f / (pdf * integral of f)
+};
+
+/// "box", "tent", "gaussian", "mitchell", for messages and stats.
+const char* filterName(FilterKind kind);
+
+}  // namespace penumbra

@@ -1,0 +1,90 @@
+#pragma once
+// What an integrator is: something that turns the rays of a tile's pixels
+// into radiance samples on the film. Integrators work a tile at a time so
+// that they can trace in packets (4x4 pixel blocks) and keep per-tile state on
+// the stack; implementations live in their own files (raycast.cpp, ...).
+//
+// The contract that keeps renders reproducible: every random number of pixel
+// sample s of pixel (x, y) comes from pixelSampleRng(seed, y * width + x, s)
+// (raytrace/camera_sample.h draws the first four), and each pixel's samples
+// are added to the tile in order of s.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/camera.h"
+#include "engine/scene.h"
+#include "engine/stats.h"
+#include "engine/status.h"
+#include "raytrace/film.h"
+
+namespace penumbra {
+
+class EmbreeScene;
+class AreaLights;
+class Filter;
+
+/// Everything a render shares across its tiles; read-only while tiles run.
+struct RenderContext {
+  const Scene* scene;
+  const EmbreeScene* embree;
+  const AreaLights* areaLights;
+  const CameraFrame* camera;
+  const Filter* filter;
+  RenderSettings settings;
+  std::uint32_t samplesPerPixel;  // settings.spp rounded up to a square
+};
+
+struct TileContext {
+  const RenderContext* render;
+  TileRect rect;
+};
+
+/// Rays an integrator traced, by purpose; summed over tiles for the stats.
+struct RayCounters {
+  std::uint64_t primary = 0;    // camera rays
+  std::uint64_t shadow = 0;     // visibility rays towards lights
+  std::uint64_t secondary = 0;  // reflection, refraction and path rays
+
+  std::uint64_t total() const { return primary + shadow + secondary; }
+  RayCounters& operator+=(const RayCounters& o) {
+    primary += o.primary;
+    shadow += o.shadow;
+    secondary += o.secondary;
+    return *this;
+  }
+};
+
+/// What renderTile writes: the tile's film accumulators and its ray counts.
+struct TileBuffer {
+  FilmTile film;
+  RayCounters rays;
+
+  void reset(const TileRect& rect) {
+    film.reset(rect);
+    rays = RayCounters{};
+  }
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual const char* name() const = 0;
+  /// Work done once per render after the scene is built and before any tile
+  /// (a radiosity solve, a photon pass); records its figures in stats.
+  virtual Status prepare(const RenderContext& /*context*/, Stats& /*stats*/) { return {}; }
+  /// Adds every sample of every pixel of the tile to `out`. Called from many
+  /// threads at once on different tiles; must not throw.
+  virtual void renderTile(const TileContext& tile, TileBuffer& out) const = 0;
+};
+
+/// The integrators this build knows, by the names the CLI and scene files use.
+std::vector<std::string> integratorNames();
+/// The integrator called `name`; an unknown name gives an Error listing the known ones.
+Result<std::unique_ptr<Integrator>> makeIntegrator(const std::string& name);
+
+// The built-in integrators, each defined in its own file.
+std::unique_ptr<Integrator> makeRaycastIntegrator();  // raycast.cpp
+
+}  // namespace penumbra

@@ -1,0 +1,92 @@
+// Ray casting with direct lighting: what the camera sees, lit by every light
+// with shadows, and nothing after the first bounce.
+//
+//   setting        meaning here
+//   spp            samples per pixel (a square number of strata)
+//   lightSamples   shadow rays towards area lights per sample
+//   filter         reconstruction filter and radius
+//   seed           the root of every random number
+//
+// Camera rays go out in 16-ray packets, one per sample index over a 4x4
+// pixel block, so neighbouring rays travel the BVH together; the shadow rays
+// of the block towards each light go out as packets too.
+#include "engine/rng.h"
+#include "raytrace/area_lights.h"
+#include "raytrace/camera_sample.h"
+#include "raytrace/direct_lighting.h"
+#include "raytrace/embree_scene.h"
+#include "raytrace/integrator.h"
+
+namespace penumbra {
+
+namespace {
+
+class RaycastIntegrator final : public Integrator {
+ public:
+  const char* name() const override { return "raycast"; }
+  void renderTile(const TileContext& tile, TileBuffer& out) const override;
+
+ private:
+  void renderBlock(const RenderContext& context, int bx, int by, const TileRect& rect, TileBuffer& out) const;
+};
+
+void RaycastIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const {
+  const TileRect& r = tile.rect;
+  for (int by = r.y0; by < r.y1; by += 4)
+    for (int bx = r.x0; bx < r.x1; bx += 4) renderBlock(*tile.render, bx, by, r, out);
+}
+
+void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by, const TileRect& rect,
+                                    TileBuffer& out) const {
+  const EmbreeScene& embree = *context.embree;
+  const std::vector<Material>& materials = context.scene->materials;
+  const int width = context.scene->camera.width;
+  int px[16], py[16];
+  bool inside[16];
+  int lanes = 0;
+  for (int i = 0; i < 16; ++i) {
+    px[i] = bx + (i & 3);
+    py[i] = by + (i >> 2);
+    inside[i] = rect.contains(px[i], py[i]);
+    lanes += inside[i] ? 1 : 0;
+  }
+
+  for (std::uint32_t s = 0; s < context.samplesPerPixel; ++s) {
+    Pcg32 rngs[16];
+    Ray rays[16];
+    float weights[16] = {};
+    for (int i = 0; i < 16; ++i) {
+      if (!inside[i]) continue;
+      rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(py[i]) * std::uint32_t(width) + std::uint32_t(px[i]), s);
+      const CameraSample c = cameraSample(*context.camera, *context.filter, px[i], py[i], s, context.samplesPerPixel, rngs[i]);
+      rays[i] = c.ray;
+      weights[i] = c.filterWeight;
+    }
+    RayHit hits[16];
+    embree.intersect16(rays, inside, hits, Coherence::Coherent);
+    out.rays.primary += std::uint64_t(lanes);
+
+    Rgb radiance[16];
+    ShadingPoint points[16];
+    bool shade[16];
+    for (int i = 0; i < 16; ++i) {
+      radiance[i] = Rgb(0.0f);
+      shade[i] = inside[i] && hits[i].hit();
+      if (!shade[i]) continue;  // misses are black
+      const SurfaceHit h = embree.surface(rays[i], hits[i]);
+      const Material& m = materials[h.material];
+      if (h.frontFace && m.isEmissive()) radiance[i] += m.emission;  // area lights seen directly
+      points[i] = makeShadingPoint(h, rays[i], m);
+    }
+    addDirectLighting16(context, points, shade, rngs, radiance, out.rays);
+
+    for (int i = 0; i < 16; ++i)
+      if (inside[i]) out.film.addSample(px[i], py[i], radiance[i], weights[i]);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeRaycastIntegrator() { return std::make_unique<RaycastIntegrator>(); }
+
+}  // namespace penumbra

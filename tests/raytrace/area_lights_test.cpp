@@ -1,0 +1,139 @@
+// Area-light sampling: Monte Carlo irradiance estimates from the samples'
+// densities against closed forms (Lambert's polygon formula, a sphere's
+// cap), front faces only, and selection in proportion to power.
+#include "raytrace/area_lights.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/rng.h"
+#include "raytrace/lambert.h"
+#include "raytrace/test_scenes.h"
+
+namespace penumbra::test {
+namespace {
+
+/// The estimate of irradiance at x (normal n): mean of L cos / pdf over n^2 stratified samples.
+double estimateIrradiance(const AreaLights& lights, Vec3 x, Vec3 n, int side = 256) {
+  Pcg32 rng(11, 5);
+  double sum = 0.0;
+  for (int i = 0; i < side * side; ++i) {
+    const Vec2 u((float(i % side) + rng.nextFloat()) / float(side), (float(i / side) + rng.nextFloat()) / float(side));
+    AreaLightSample s;
+    if (!lights.sample(x, rng.nextFloat(), u, s)) continue;
+    const float cosTheta = glm::dot(n, glm::normalize(s.p - x));
+    if (cosTheta > 0.0f) sum += double(s.radiance.x) * cosTheta / s.pdf;
+  }
+  return sum / double(side * side);
+}
+
+// The square x, z in [-0.5, 0.5] at height 2, facing down.
+const std::vector<Vec3> kCeilingLight = {{-0.5f, 2, -0.5f}, {0.5f, 2, -0.5f}, {0.5f, 2, 0.5f}, {-0.5f, 2, 0.5f}};
+
+TEST(AreaLights, PolygonEmitterGivesLambertsIrradiance) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f)));
+  const AreaLights lights = AreaLights::build(scene);
+  EXPECT_EQ(lights.size(), 2u) << "one emitter per triangle";
+  EXPECT_NEAR(lights.totalPower().x, kPi * 5.0f, 1e-4f);
+  for (Vec3 x : {Vec3(0), Vec3(0.3f, 0, 0.1f), Vec3(2, 0.5f, -1)}) {
+    const double expected = lambertIrradiance(kCeilingLight, x, Vec3(0, 1, 0), 5.0);
+    EXPECT_NEAR(estimateIrradiance(lights, x, Vec3(0, 1, 0)), expected, 0.01 * expected) << x.x;
+  }
+}
+
+TEST(AreaLights, SamplesLieOnTheEmitterWithItsFrontNormal) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(1, 2, 3)));
+  const AreaLights lights = AreaLights::build(scene);
+  Pcg32 rng(3, 3);
+  for (int i = 0; i < 1000; ++i) {
+    AreaLightSample s;
+    ASSERT_TRUE(lights.sample(Vec3(0.1f, 0, 0.2f), rng.nextFloat(), Vec2(rng.nextFloat(), rng.nextFloat()), s));
+    EXPECT_NEAR(s.p.y, 2.0f, 1e-6f);
+    EXPECT_LE(std::fabs(s.p.x), 0.5f + 1e-6f);
+    EXPECT_LE(std::fabs(s.p.z), 0.5f + 1e-6f);
+    EXPECT_EQ(s.n, Vec3(0, -1, 0));
+    EXPECT_EQ(s.radiance, Rgb(1, 2, 3));
+  }
+}
+
+TEST(AreaLights, NothingLeavesTheBackOfAPolygon) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f)));
+  const AreaLights lights = AreaLights::build(scene);
+  Pcg32 rng(1, 1);
+  for (int i = 0; i < 100; ++i) {
+    AreaLightSample s;
+    EXPECT_FALSE(lights.sample(Vec3(0, 3, 0), rng.nextFloat(), Vec2(rng.nextFloat(), rng.nextFloat()), s));
+  }
+}
+
+TEST(AreaLights, InstancedMeshEmitterUsesItsWorldPlacement) {
+  // The unit square turned to face down (+z to -y), doubled, lifted to y = 2.
+  Scene scene;
+  scene.meshes.push_back(unitSquareMesh());
+  scene.meshInstances.push_back({0,
+                                 Transform::translate(Vec3(0, 2, 0)) * Transform::rotate(radians(90), Vec3(1, 0, 0)) *
+                                     Transform::scale(Vec3(2)),
+                                 addEmitter(scene, "lamp", Rgb(2.0f)), "lamp"});
+  const AreaLights lights = AreaLights::build(scene);
+  const std::vector<Vec3> square = {{-1, 2, -1}, {1, 2, -1}, {1, 2, 1}, {-1, 2, 1}};
+  const Vec3 x(0.4f, 0, -0.3f);
+  const double expected = lambertIrradiance(square, x, Vec3(0, 1, 0), 2.0);
+  EXPECT_NEAR(estimateIrradiance(lights, x, Vec3(0, 1, 0)), expected, 0.01 * expected);
+  EXPECT_NEAR(lights.totalPower().x, kPi * 2.0f * 4.0f, 1e-3f);
+}
+
+TEST(AreaLights, SphereEmitterGivesItsCapIrradiance) {
+  // A sphere of radius R at distance d straight above: E = pi L (R / d)^2.
+  for (const Transform& w : {Transform{}, Transform::translate(Vec3(0, 3, 0)) * Transform::scale(Vec3(0.5f))}) {
+    Scene scene;
+    const Shape sphere = w.isIdentity() ? Shape(Sphere{Vec3(0, 3, 0), 0.5f}) : Shape(Sphere{Vec3(0), 1.0f});
+    addShape(scene, sphere, addEmitter(scene, "lamp", Rgb(4.0f)), w);
+    const AreaLights lights = AreaLights::build(scene);
+    ASSERT_EQ(lights.size(), 1u);
+    const double expected = kPi * 4.0 * (0.5 / 3.0) * (0.5 / 3.0);
+    EXPECT_NEAR(estimateIrradiance(lights, Vec3(0), Vec3(0, 1, 0)), expected, 0.01 * expected);
+    EXPECT_NEAR(lights.totalPower().x, kPi * 4.0f * 4.0f * kPi * 0.25f, 1e-3f);
+  }
+}
+
+TEST(AreaLights, BoxEmitsFromTheFaceThatSeesThePoint) {
+  // Below a unit cube only its bottom face is visible; its samples alone count.
+  Scene scene;
+  addShape(scene, Box{Vec3(-0.5f, 1, -0.5f), Vec3(0.5f, 2, 0.5f)}, addEmitter(scene, "lamp", Rgb(3.0f)));
+  const AreaLights lights = AreaLights::build(scene);
+  const std::vector<Vec3> bottom = {{-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}};
+  const Vec3 x(0.2f, 0, 0.1f);
+  const double expected = lambertIrradiance(bottom, x, Vec3(0, 1, 0), 3.0);
+  EXPECT_NEAR(estimateIrradiance(lights, x, Vec3(0, 1, 0)), expected, 0.015 * expected);
+}
+
+TEST(AreaLights, EmittersAreChosenInProportionToPower) {
+  Scene scene;
+  addPolygon(scene, {{0, 2, 0}, {1, 2, 0}, {1, 2, 1}, {0, 2, 1}}, addEmitter(scene, "dim", Rgb(1.0f)));
+  addPolygon(scene, {{-1, 2, 0}, {0, 2, 0}, {0, 2, 1}, {-1, 2, 1}}, addEmitter(scene, "bright", Rgb(3.0f)));
+  addPolygon(scene, {{5, 2, 5}, {6, 2, 5}, {6, 2, 6}, {5, 2, 6}}, addDiffuse(scene, "not a light", Rgb(0.5f)));
+  const AreaLights lights = AreaLights::build(scene);
+  ASSERT_EQ(lights.size(), 4u);
+  int bright = 0, n = 20000;
+  for (int i = 0; i < n; ++i) {
+    AreaLightSample s;
+    ASSERT_TRUE(lights.sample(Vec3(0, 0, 0.5f), (float(i) + 0.5f) / float(n), Vec2(0.3f, 0.3f), s));
+    bright += s.emitter >= 2 ? 1 : 0;
+  }
+  EXPECT_NEAR(double(bright) / n, 0.75, 0.001);
+}
+
+TEST(AreaLights, SceneWithoutEmittersHasNoLights) {
+  Scene scene;
+  addShape(scene, Sphere{Vec3(0), 1}, addDiffuse(scene, "white", Rgb(0.5f)));
+  addShape(scene, Plane{Vec3(0, 1, 0), 0}, addEmitter(scene, "glowing floor", Rgb(1.0f)));  // unsampleable
+  const AreaLights lights = AreaLights::build(scene);
+  EXPECT_TRUE(lights.empty());
+  AreaLightSample s;
+  EXPECT_FALSE(lights.sample(Vec3(0, 2, 0), 0.5f, Vec2(0.5f), s));
+}
+
+}  // namespace
+}  // namespace penumbra::test
