@@ -38,7 +38,9 @@ find_package(fmt REQUIRED)
 find_package(assimp REQUIRED)
 
 add_subdirectory(engine)
+add_subdirectory(csg)
 add_subdirectory(raytrace)
+add_subdirectory(radiosity)
 add_subdirectory(cuda)
 add_subdirectory(tools)
 

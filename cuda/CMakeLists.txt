@@ -1,15 +1,30 @@
 # Device code behind plain C++ headers: nothing outside this folder includes a
 # CUDA header, so the rest of the engine builds the same with or without it.
+# The BVH builder, its host traversal and the validation helpers are plain C++
+# and are built either way, so that CPU-only builds validate the GPU layout.
+set(cuda_host_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/hit_compare.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_reference.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ray_sets.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
 if(PENUMBRA_HAVE_CUDA)
   file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda\\.cpp$")
   file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
-  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart)
+  # The static runtime loads the driver at run time, so programs start (and
+  # report 0 devices) on machines without a driver or a CUDA toolkit.
+  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt)
+  # The smoke kernel is compared bit for bit with the same code on the host,
+  # which never contracts a*b+c into one rounding; neither may the kernel.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
   target_compile_definitions(penumbra_cuda PUBLIC PENUMBRA_HAVE_CUDA=1)
   # GLM's defaulted constructors carry __host__ __device__, which nvcc reports (20012) and ignores.
   target_compile_options(penumbra_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
 else()
-  add_library(penumbra_cuda ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda.cpp)
+  add_library(penumbra_cuda ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda.cpp ${cuda_host_sources})
   target_link_libraries(penumbra_cuda PUBLIC penumbra::engine)
 endif()
 add_library(penumbra::cuda ALIAS penumbra_cuda)

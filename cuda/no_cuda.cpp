@@ -1,10 +1,46 @@
 // Built when the CUDA back end is off: the host wrappers report "no device".
 #include "cuda/device.h"
+#include "cuda/jacobi.h"
+#include "cuda/smoke.h"
+#include "cuda/traverse.h"
 
 namespace penumbra::cuda {
 
+namespace {
+constexpr const char* kNotCompiled = "CUDA support was not compiled in (PENUMBRA_CUDA=OFF)";
+}
+
 int deviceCount() { return 0; }
-std::string deviceDescription(int) { return "CUDA support was not compiled in (PENUMBRA_CUDA=OFF)"; }
+std::string deviceDescription(int) { return kNotCompiled; }
 bool compiledWithCuda() { return false; }
+
+Result<std::vector<float>> intersectSpheresOnDevice(const std::vector<Sphere>&, const std::vector<Ray>&) {
+  return Error{kNotCompiled};
+}
+
+Result<std::vector<GpuHit>> traceClosest(const GpuBvh&, const std::vector<Ray>&, TraceScheduling) {
+  return Error{kNotCompiled};
+}
+
+Result<std::vector<std::uint8_t>> traceAny(const GpuBvh&, const std::vector<Ray>&, TraceScheduling) {
+  return Error{kNotCompiled};
+}
+
+Result<TraceTiming> timeTrace(const GpuBvh&, const std::vector<Ray>&, TraceQuery, const TraceBenchOptions&) {
+  return Error{kNotCompiled};
+}
+
+const char* matrixPrecisionName(MatrixPrecision precision) {
+  switch (precision) {
+    case MatrixPrecision::Float: return "float";
+    case MatrixPrecision::Half: return "half";
+    case MatrixPrecision::BFloat16: return "bf16";
+  }
+  return "?";
+}
+
+Result<JacobiResult> solveJacobiOnDevice(const float*, std::size_t, const float*, const float*, const JacobiOptions&) {
+  return Error{kNotCompiled};
+}
 
 }  // namespace penumbra::cuda

@@ -117,6 +117,9 @@ CsgTree readCsgTree(const Node& node, const CsgReadContext& context) {
                   : node.path();
   CsgReader reader(context, tree);
   tree.root = reader.read(node, context.worldFromParent, context.material);
+  // An enclosing group's material is the tree's default: held by its root.
+  CsgNode& root = tree.nodes[tree.root];
+  if (!root.material) root.material = context.material;
   // Structure was checked node by node above; what remains is the tree's size.
   const std::string problem = csgTreeProblem(tree);
   if (!problem.empty()) throw InputError(node.where(), problem);

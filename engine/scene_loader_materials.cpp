@@ -24,7 +24,7 @@ Rgb reflectance(const Node& node, const char* key) {
 Material readMaterial(const Node& node, const std::string& name, Diagnostics& diagnostics) {
   const ObjectReader r(node, "a material",
                        {"diffuse", "emission", "specular", "shininess", "mirror", "transmission", "ior", "absorption",
-                        "texture"});
+                        "texture", "checker"});
   if (const auto t = r.get("texture"))
     t->failAtKey(fmt::format("material \"{}\": \"texture\" is reserved for image textures, which this build does "
                              "not support yet",
@@ -56,6 +56,20 @@ Material readMaterial(const Node& node, const std::string& name, Diagnostics& di
     if (m.absorption.x < 0.0f || m.absorption.y < 0.0f || m.absorption.z < 0.0f)
       n->fail(fmt::format("absorption {} has a negative channel", vec3Text(m.absorption)),
               "absorption is a coefficient per scene unit, at least 0");
+  }
+
+  if (const auto c = r.get("checker")) {
+    // Squares of side `scale` alternating between the two colours; the first is the diffuse reflectance.
+    const ObjectReader cr(*c, "checker", {"colors", "scale"});
+    const Node colors = cr.require("colors");
+    const Node scale = cr.require("scale");
+    if (requireArray(colors, 2, "checker colors") != 2) colors.fail("checker colors must be two reflectances");
+    m.diffuse = reflectance(colors.element(0), "checker color");
+    m.checkerColor = reflectance(colors.element(1), "checker color");
+    m.checkerScale = readFloat(scale);
+    if (!(m.checkerScale > 0.0f))
+      scale.fail(fmt::format("checker scale is {}, but it must be positive", number(m.checkerScale)),
+                 "it is the side of one square in scene units");
   }
 
   const Rgb total = m.diffuse + m.specular + m.mirror + m.transmission;

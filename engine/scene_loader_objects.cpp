@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/polygon_triangulate.h"
+#include "engine/scene_loader_csg.h"
 #include "engine/scene_loader_meshes.h"
 #include "engine/scene_loader_parts.h"
 
@@ -41,7 +42,7 @@ class ObjectWalker {
   void addPolygon(std::vector<Vec3> vertices, MaterialId material, const std::string& name, const Node& node,
                   const char* kind);
   Shape readShape(const ObjectReader& r, const std::string& type);
-  [[noreturn]] void readCsg(const Node& node, const Context& context);
+  void readCsg(const Node& node, const Context& context);
 
   MaterialId resolveMaterial(const Node& node) {
     const std::string name = readString(node);
@@ -71,7 +72,10 @@ void ObjectWalker::readObject(const Node& node, const Context& context) {
               "use one of: quad, polygon, sphere, box, cylinder, cone, plane, mesh, group, csg");
   const std::string type = readChoice(node.member("type"), {"quad", "polygon", "sphere", "box", "cylinder", "cone",
                                                             "plane", "mesh", "group", "csg"});
-  if (type == "csg") readCsg(node, context);
+  if (type == "csg") {
+    readCsg(node, context);
+    return;
+  }
 
   // Every object takes type, name, material and transform besides its own keys.
   const ObjectReader r = [&] {
@@ -235,12 +239,10 @@ Shape ObjectWalker::readShape(const ObjectReader& r, const std::string& type) {
 }
 
 void ObjectWalker::readCsg(const Node& node, const Context& context) {
-  (void)context;
-  // TODO(csg issue): this hook is where the CSG module (csg/) reads the
-  // "op"/"children" tree into its own representation and adds it to the
-  // scene; until it exists, CSG objects are refused with a clear message.
-  node.member("type").fail("object type \"csg\" needs the CSG module (issue 4)",
-                           "remove the csg object or build with the CSG module");
+  CsgReadContext csg{context.worldFromParent, context.material,
+                     [this](const Node& n) { return resolveMaterial(n); },
+                     [this](const ObjectReader& r, const std::string& type) { return readShape(r, type); }};
+  scene_.csgs.push_back(readCsgTree(node, csg));
 }
 
 }  // namespace

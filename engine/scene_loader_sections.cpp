@@ -96,7 +96,7 @@ void readCamera(const Node& node, Camera& camera) {
 void readRenderSettings(const Node& node, RenderSettings& s) {
   const ObjectReader r(node, "render",
                        {"spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure",
-                        "tone_map"});
+                        "tone_map", "ambient", "fresnel", "adaptive"});
   if (const auto n = r.get("spp")) s.spp = int(readInteger(*n, 1, kIntMax));
   if (const auto n = r.get("max_depth")) s.maxDepth = int(readInteger(*n, 0, 10000));
   if (const auto n = r.get("seed")) s.seed = std::uint64_t(readInteger(*n, 0, std::numeric_limits<std::int64_t>::max()));
@@ -124,6 +124,9 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
   }
   if (const auto n = r.get("exposure")) s.exposure = readFloat(*n);
   if (const auto n = r.get("tone_map")) s.toneMap = readChoice(*n, {"clamp", "reinhard", "aces"});
+  if (const auto n = r.get("ambient")) s.ambient = nonNegativeFloat(*n, "ambient");
+  if (const auto n = r.get("fresnel")) s.fresnel = readChoice(*n, {"exact", "schlick"});
+  if (const auto n = r.get("adaptive")) s.adaptiveThreshold = nonNegativeFloat(*n, "adaptive");
 }
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {

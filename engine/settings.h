@@ -19,6 +19,9 @@ struct RenderSettings {
   float filterRadius = 1.5f;  // pixels
   float exposure = 0.0f;      // stops, applied when writing display-referred images
   std::string toneMap = "clamp";  // clamp | reinhard | aces, for .png/.jpg
+  float ambient = 0.0f;           // whitted: constant ambient radiance times the diffuse reflectance
+  std::string fresnel = "exact";  // whitted: exact | schlick
+  float adaptiveThreshold = 0.0f;  // whitted: contrast above which a pixel gets more samples; 0 = off
 };
 
 struct RadiositySettings {

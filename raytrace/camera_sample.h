@@ -4,6 +4,7 @@
 #include "engine/camera.h"
 #include "engine/rng.h"
 #include "engine/sampling.h"
+#include "raytrace/film.h"
 #include "raytrace/filter.h"
 
 namespace penumbra {
@@ -25,5 +26,42 @@ inline CameraSample cameraSample(const CameraFrame& camera, const Filter& filter
   const Vec2 film(float(x) + 0.5f + f.offset.x, float(y) + 0.5f + f.offset.y);
   return {camera.generate(film.x, film.y, Vec2(lx, ly)), f.weight};
 }
+
+/// The 4x4 pixel block at (bx, by) clipped to a tile: the lanes of one
+/// 16-wide packet, lane i at (bx + i % 4, by + i / 4).
+struct PixelBlock {
+  int px[16], py[16];
+  bool inside[16];
+  int lanes = 0;  // how many of the 16 lie inside the tile
+
+  PixelBlock(int bx, int by, const TileRect& rect) {
+    for (int i = 0; i < 16; ++i) {
+      px[i] = bx + (i & 3);
+      py[i] = by + (i >> 2);
+      inside[i] = rect.contains(px[i], py[i]);
+      lanes += inside[i] ? 1 : 0;
+    }
+  }
+};
+
+/// Sample `s` of every inside lane of a block: its camera ray, filter weight
+/// and the lane's random stream, positioned just after the camera's draws.
+struct CameraPacket {
+  Pcg32 rngs[16];
+  Ray rays[16];
+  float weights[16] = {};
+
+  CameraPacket(const CameraFrame& camera, const Filter& filter, std::uint64_t seed, int imageWidth,
+               const PixelBlock& block, std::uint32_t s, std::uint32_t count) {
+    for (int i = 0; i < 16; ++i) {
+      if (!block.inside[i]) continue;
+      const std::uint32_t pixel = std::uint32_t(block.py[i]) * std::uint32_t(imageWidth) + std::uint32_t(block.px[i]);
+      rngs[i] = pixelSampleRng(seed, pixel, s);
+      const CameraSample c = cameraSample(camera, filter, block.px[i], block.py[i], s, count, rngs[i]);
+      rays[i] = c.ray;
+      weights[i] = c.filterWeight;
+    }
+  }
+};
 
 }  // namespace penumbra

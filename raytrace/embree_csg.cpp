@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include "csg/csg_intersect.h"
+#include "raytrace/embree_scene.h"
 #include "raytrace/float_error.h"
 
 namespace penumbra {
@@ -78,7 +79,7 @@ Result<std::unique_ptr<EmbreeCsg>> makeEmbreeCsg(const Scene& scene, const Bound
   csg->worldBounds.reserve(scene.csgs.size());
   for (const CsgTree& tree : scene.csgs) {
     Result<CsgSolid> solid = compileCsg(tree);
-    if (!solid) return Error{"CSG object \"" + tree.name + "\": " + solid.error().message};
+    if (!solid) return solid.error();  // the message names the tree
     for (const CsgLeaf& leaf : solid->leaves)
       if (leaf.material >= scene.materials.size())
         return Error{"CSG object \"" + tree.name + "\" names material " + std::to_string(leaf.material) + " of " +
@@ -123,6 +124,43 @@ CsgShading csgShading(const EmbreeCsg& csg, const Ray& ray, std::uint32_t tree, 
   out.uv = s.local.uv;
   out.material = s.material;
   return out;
+}
+
+Status EmbreeScene::addCsgs() {
+  const Scene& scene = *scene_;
+  if (scene.csgs.empty()) return {};
+  // Trees left unbounded by a half-space get the stand-in addShapes() gives
+  // planes: a cube 1e5 times the size of the rest of the scene.
+  Bounds3 rest = scene.bounds();
+  if (isFinite(scene.camera.eye)) rest.extend(scene.camera.eye);
+  if (rest.empty()) rest = Bounds3(Vec3(-1.0f), Vec3(1.0f));
+  const float extent = std::max(maxComponent(rest.diagonal()), 1.0f);
+  const Bounds3 standIn(rest.center() - Vec3(1e5f * extent), rest.center() + Vec3(1e5f * extent));
+
+  Result<std::unique_ptr<EmbreeCsg>> csg = makeEmbreeCsg(scene, standIn);
+  if (!csg) return csg.error();
+  csgs_ = std::move(csg).value();
+  csgGeometry_ = std::uint32_t(topGeometries_.size());
+  attachEmbreeCsg(device_, top_, csgGeometry_, *csgs_);
+  topGeometries_.push_back({SurfaceKind::Csg, 0});
+  return checkDevice("adding the CSG trees");
+}
+
+SurfaceHit EmbreeScene::csgSurface(const Ray& ray, const RayHit& hit) const {
+  const CsgShading c = csgShading(*csgs_, ray, hit.primId, hit.t, hit.u, hit.v);
+  SurfaceHit s;
+  s.p = c.p;
+  s.pError = c.pError;
+  s.ng = c.ng;
+  s.ns = c.ng;
+  s.uv = c.uv;
+  s.t = hit.t;
+  s.material = c.material;
+  s.frontFace = glm::dot(ray.direction, s.ng) < 0.0f;
+  s.kind = SurfaceKind::Csg;
+  s.object = hit.primId;
+  s.primitive = 0;
+  return s;
 }
 
 }  // namespace penumbra

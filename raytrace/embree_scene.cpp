@@ -13,6 +13,7 @@
 #include <new>
 
 #include "engine/polygon_triangulate.h"
+#include "raytrace/embree_csg.h"
 #include "raytrace/embree_shapes.h"
 
 namespace penumbra {
@@ -88,6 +89,7 @@ Status EmbreeScene::buildAll() {
   if (Status s = addMeshes(); !s) return s;
   if (Status s = addPolygons(); !s) return s;
   if (Status s = addShapes(); !s) return s;
+  if (Status s = addCsgs(); !s) return s;
 
   rtcCommitScene(top_);
   return checkDevice("building the top-level BVH");
@@ -250,7 +252,8 @@ EmbreeMemory EmbreeScene::memory() const {
   m.ownBytes = polygonPositions_.capacity() * sizeof(Vec3) + polygonIndices_.capacity() * sizeof(std::uint32_t) +
                polygonOfTriangle_.capacity() * sizeof(std::uint32_t) +
                polygonFirstTriangle_.capacity() * sizeof(std::uint32_t) + polygonNormals_.capacity() * sizeof(Vec3) +
-               topGeometries_.capacity() * sizeof(TopGeometry) + shapeBytes();
+               topGeometries_.capacity() * sizeof(TopGeometry) + shapeBytes() +
+               (csgs_ ? csgs_->bytes() : 0);
   for (const std::vector<Vec3>& c : paddedCopies_) m.ownBytes += c.capacity() * sizeof(Vec3);
   m.sharedBytes = sharedBytes_;
   return m;

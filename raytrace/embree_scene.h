@@ -27,6 +27,8 @@ struct RTCRayHit16;
 
 namespace penumbra {
 
+struct EmbreeCsg;  // the CSG trees' user geometry, raytrace/embree_csg.h
+
 /// What Embree reports for a hit, before any shading data is looked up. A
 /// plain aggregate, so that arrays of them cost nothing to declare: the
 /// queries below write every field, hit or miss.
@@ -45,7 +47,7 @@ struct RayHit {  // 36 bytes
 };
 
 /// Which part of the Scene a hit belongs to.
-enum class SurfaceKind : std::uint8_t { Mesh, Polygon, Shape };
+enum class SurfaceKind : std::uint8_t { Mesh, Polygon, Shape, Csg };
 
 /// The shading record of a hit, in world space.
 struct SurfaceHit {
@@ -58,7 +60,7 @@ struct SurfaceHit {
   MaterialId material;
   bool frontFace;          // dot(ray.direction, ng) < 0
   SurfaceKind kind;
-  std::uint32_t object;     // index into Scene::meshInstances, Scene::polygons or Scene::shapes
+  std::uint32_t object;     // index into Scene::meshInstances, Scene::polygons, Scene::shapes or Scene::csgs
   std::uint32_t primitive;  // triangle within the mesh or polygon; 0 for shapes
 };
 
@@ -118,6 +120,7 @@ class EmbreeScene {
   Status addMeshes();
   Status addPolygons();
   Status addShapes();
+  Status addCsgs();  // in embree_csg.cpp
   Status checkDevice(const char* what);
   std::size_t shapeBytes() const;
   /// Fills an Embree packet from the active rays and marks the lanes to trace; returns their count.
@@ -127,6 +130,7 @@ class EmbreeScene {
   SurfaceHit meshSurface(const Ray& ray, const RayHit& hit, std::uint32_t instance) const;
   SurfaceHit polygonSurface(const Ray& ray, const RayHit& hit) const;
   SurfaceHit shapeSurface(const Ray& ray, const RayHit& hit) const;
+  SurfaceHit csgSurface(const Ray& ray, const RayHit& hit) const;  // in embree_csg.cpp
 
   struct Callbacks;  // Embree's error and memory-monitor callbacks, in embree_scene.cpp
   friend struct Callbacks;
@@ -153,6 +157,9 @@ class EmbreeScene {
 
   std::unique_ptr<ShapeGeometry> shapes_;
   std::uint32_t shapeGeometry_ = RayHit::kNone;
+
+  std::unique_ptr<EmbreeCsg> csgs_;
+  std::uint32_t csgGeometry_ = RayHit::kNone;
 
   /// Padded copies of mesh positions that came without the padding Embree needs.
   std::vector<std::vector<Vec3>> paddedCopies_;

@@ -29,6 +29,7 @@ SurfaceHit EmbreeScene::surface(const Ray& ray, const RayHit& hit) const {
     case SurfaceKind::Mesh: return meshSurface(ray, hit, top.meshInstance);
     case SurfaceKind::Polygon: return polygonSurface(ray, hit);
     case SurfaceKind::Shape: return shapeSurface(ray, hit);
+    case SurfaceKind::Csg: return csgSurface(ray, hit);
   }
   return {};
 }

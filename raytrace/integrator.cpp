@@ -12,6 +12,8 @@ struct IntegratorEntry {
 // Later integrators (whitted, path, radiosity, hybrid) add a line here.
 constexpr IntegratorEntry kIntegrators[] = {
     {"raycast", &makeRaycastIntegrator},
+    {"whitted", &makeWhittedIntegrator},
+    {"path", &makePathIntegrator},
 };
 
 }  // namespace

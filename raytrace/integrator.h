@@ -46,12 +46,25 @@ struct RayCounters {
   std::uint64_t primary = 0;    // camera rays
   std::uint64_t shadow = 0;     // visibility rays towards lights
   std::uint64_t secondary = 0;  // reflection, refraction and path rays
+  // The Whitted integrator's ray trees, summed per pixel over its samples.
+  std::uint64_t treePixels = 0;        // pixels whose trees were counted
+  std::uint64_t treeNodes = 0;         // hits and misses of every ray in the trees
+  std::uint64_t treeMaxNodes = 0;      // the most nodes one pixel needed
+  std::uint64_t cutByDepth = 0;        // branches not traced for --max-depth
+  std::uint64_t cutByWeight = 0;       // branches not traced for --min-weight
+  std::uint64_t adaptivePixels = 0;    // pixels that took extra samples (--adaptive)
 
   std::uint64_t total() const { return primary + shadow + secondary; }
   RayCounters& operator+=(const RayCounters& o) {
     primary += o.primary;
     shadow += o.shadow;
     secondary += o.secondary;
+    treePixels += o.treePixels;
+    treeNodes += o.treeNodes;
+    treeMaxNodes = treeMaxNodes > o.treeMaxNodes ? treeMaxNodes : o.treeMaxNodes;
+    cutByDepth += o.cutByDepth;
+    cutByWeight += o.cutByWeight;
+    adaptivePixels += o.adaptivePixels;
     return *this;
   }
 };
@@ -86,5 +99,7 @@ Result<std::unique_ptr<Integrator>> makeIntegrator(const std::string& name);
 
 // The built-in integrators, each defined in its own file.
 std::unique_ptr<Integrator> makeRaycastIntegrator();  // raycast.cpp
+std::unique_ptr<Integrator> makeWhittedIntegrator();  // whitted.cpp
+std::unique_ptr<Integrator> makePathIntegrator();     // path.cpp
 
 }  // namespace penumbra

@@ -41,30 +41,17 @@ void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by
   const EmbreeScene& embree = *context.embree;
   const std::vector<Material>& materials = context.scene->materials;
   const int width = context.scene->camera.width;
-  int px[16], py[16];
-  bool inside[16];
-  int lanes = 0;
-  for (int i = 0; i < 16; ++i) {
-    px[i] = bx + (i & 3);
-    py[i] = by + (i >> 2);
-    inside[i] = rect.contains(px[i], py[i]);
-    lanes += inside[i] ? 1 : 0;
-  }
+  const PixelBlock block(bx, by, rect);
+  const bool* inside = block.inside;
 
   for (std::uint32_t s = 0; s < context.samplesPerPixel; ++s) {
-    Pcg32 rngs[16];
-    Ray rays[16];
-    float weights[16] = {};
-    for (int i = 0; i < 16; ++i) {
-      if (!inside[i]) continue;
-      rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(py[i]) * std::uint32_t(width) + std::uint32_t(px[i]), s);
-      const CameraSample c = cameraSample(*context.camera, *context.filter, px[i], py[i], s, context.samplesPerPixel, rngs[i]);
-      rays[i] = c.ray;
-      weights[i] = c.filterWeight;
-    }
+    CameraPacket camera(*context.camera, *context.filter, context.settings.seed, width, block, s,
+                        context.samplesPerPixel);
+    Pcg32* rngs = camera.rngs;
+    const Ray* rays = camera.rays;
     RayHit hits[16];
     embree.intersect16(rays, inside, hits, Coherence::Coherent);
-    out.rays.primary += std::uint64_t(lanes);
+    out.rays.primary += std::uint64_t(block.lanes);
 
     Rgb radiance[16];
     ShadingPoint points[16];
@@ -81,7 +68,7 @@ void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by
     addDirectLighting16(context, points, shade, rngs, radiance, out.rays);
 
     for (int i = 0; i < 16; ++i)
-      if (inside[i]) out.film.addSample(px[i], py[i], radiance[i], weights[i]);
+      if (inside[i]) out.film.addSample(block.px[i], block.py[i], radiance[i], camera.weights[i]);
   }
 }
 

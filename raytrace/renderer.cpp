@@ -142,6 +142,13 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     stats.set("rays.total", std::int64_t(rays.total()));
     stats.set("rays.mrays_per_second", renderSeconds > 0.0 ? double(rays.total()) / renderSeconds * 1e-6 : 0.0);
     stats.set("rays.invalid", std::int64_t(embree.invalidRays()));
+    if (rays.treePixels > 0) {
+      stats.set("ray_tree.nodes_per_pixel_mean", double(rays.treeNodes) / double(rays.treePixels));
+      stats.set("ray_tree.nodes_per_pixel_max", std::int64_t(rays.treeMaxNodes));
+      stats.set("ray_tree.cut_by_depth", std::int64_t(rays.cutByDepth));
+      stats.set("ray_tree.cut_by_weight", std::int64_t(rays.cutByWeight));
+      stats.set("render.adaptive_pixels", std::int64_t(rays.adaptivePixels));
+    }
     stats.set("image.width", std::int64_t(scene.camera.width));
     stats.set("image.height", std::int64_t(scene.camera.height));
     stats.set("threads", std::int64_t(threads));

@@ -14,3 +14,18 @@ if(PENUMBRA_BUILD_BENCHMARKS)
     penumbra_warnings(${name})
   endforeach()
 endif()
+
+# The GPU validation and benchmark program (tools/gpu_validate.sh runs it on
+# the device machine); built only with the CUDA back end.
+if(PENUMBRA_HAVE_CUDA)
+  add_executable(gpu_validate ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/gpu_validate.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/device_baselines.cu)
+  target_link_libraries(gpu_validate PRIVATE fmt::fmt spdlog::spdlog penumbra::cuda penumbra::raytrace embree TBB::tbb CUDA::cudart_static)
+  if(TARGET CUDA::cublas)
+    target_link_libraries(gpu_validate PRIVATE CUDA::cublas)
+    target_compile_definitions(gpu_validate PRIVATE PENUMBRA_HAVE_CUBLAS=1)
+  endif()
+  target_compile_definitions(gpu_validate PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(gpu_validate PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
+  penumbra_warnings(gpu_validate)
+endif()

@@ -15,6 +15,7 @@ packages=(
   libassimp-dev        # mesh import: OBJ/MTL, PLY, glTF
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
+  python3-matplotlib   # tools/studies plots (pulls in numpy)
 )
 
 missing=()

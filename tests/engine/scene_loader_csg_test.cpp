@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/scene_loader.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra::scene_detail {
@@ -104,6 +105,29 @@ TEST(SceneLoaderCsg, OversizedTreeIsRefusedAtLoad) {
   const Parsed p = readFirst(R"({"type": "csg", "op": "union", "material": "a", "children": [)" + children + "]}");
   EXPECT_NE(p.error.find("spans"), std::string::npos) << p.error;
   EXPECT_NE(p.error.find("scene.json:1:"), std::string::npos) << p.error;
+}
+
+TEST(SceneLoaderCsg, SceneFileCarriesTheTreeThroughGroups) {
+  const std::string json = R"({"format": "penumbra/1",
+    "camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"white": {"diffuse": [0.5, 0.5, 0.5]}, "red": {"diffuse": [0.6, 0.1, 0.1]}},
+    "objects": [{"type": "group", "material": "white", "transform": {"translate": [5, 0, 0]}, "children": [
+      {"type": "csg", "name": "holed", "op": "difference", "children": [
+        {"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1]},
+        {"type": "cylinder", "base": [0, -2, 0], "top": [0, 2, 0], "radius": 0.5, "material": "red"}]}]}]})";
+  Diagnostics diagnostics;
+  const Result<Scene> scene = parseScene(json, "csg.json", diagnostics);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  ASSERT_EQ(scene->csgs.size(), 1u);
+  const CsgTree& t = scene->csgs[0];
+  EXPECT_EQ(t.name, "holed");
+  const CsgNode& root = t.node(t.root);
+  const auto materials = csgLeafMaterials(t);
+  EXPECT_EQ(materials[t.child(root, 0)], scene->findMaterial("white"));  // from the group
+  EXPECT_EQ(materials[t.child(root, 1)], scene->findMaterial("red"));
+  EXPECT_EQ(t.node(t.child(root, 1)).shape.kind, ShapeKind::Cylinder);
+  EXPECT_FLOAT_EQ(t.node(t.child(root, 0)).worldFromNode.point(Vec3(0.0f)).x, 5.0f);
+  EXPECT_TRUE(scene->shapes.empty());  // the leaves are the tree's, not separate shapes
 }
 
 }  // namespace

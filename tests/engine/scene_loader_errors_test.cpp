@@ -286,10 +286,10 @@ TEST(SceneLoaderErrors, PlaneWithZeroNormal) {
   expectErrorAt(json, "[0, 0, 0]", {"objects[0].normal", "zero vector"}, "\"normal\"");
 }
 
-TEST(SceneLoaderErrors, CsgNeedsItsModule) {
-  const std::string json = sceneWith(
-      R"({"type": "csg", "op": "difference", "children": [{"type": "box", "material": "white"}, {"type": "sphere", "material": "white"}]})");
-  expectErrorAt(json, "\"csg\"", {"object type \"csg\" needs the CSG module (issue 4)"});
+TEST(SceneLoaderErrors, CsgDifferenceOfOneChild) {
+  const std::string json =
+      sceneWith(R"({"type": "csg", "op": "difference", "children": [{"type": "box", "material": "white"}]})");
+  expectErrorAt(json, "[{\"type\": \"box\"", {"objects[0].children", "at least two children"});
 }
 
 TEST(SceneLoaderErrors, QuadWithThreeVertices) {

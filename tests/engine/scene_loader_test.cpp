@@ -490,12 +490,14 @@ TEST(SceneLoader, SchemaListsTheLoadersKeys) {
   EXPECT_EQ(keysOf(defs["camera"]), (std::set<std::string>{"eye", "look_at", "up", "fov_y", "resolution",
                                                            "lens_radius", "focus_distance"}));
   EXPECT_EQ(keysOf(defs["render"]), (std::set<std::string>{"spp", "max_depth", "seed", "integrator", "min_weight",
-                                                           "light_samples", "filter", "exposure", "tone_map"}));
+                                                           "light_samples", "filter", "exposure", "tone_map",
+                                                           "ambient", "fresnel", "adaptive"}));
   EXPECT_EQ(keysOf(defs["radiosity"]),
             (std::set<std::string>{"max_element_area", "max_element_edge", "form_factors", "hemicube_resolution",
                                    "raycast_samples", "solver", "tolerance", "max_iterations"}));
   EXPECT_EQ(keysOf(defs["material"]), (std::set<std::string>{"diffuse", "emission", "specular", "shininess", "mirror",
-                                                             "transmission", "ior", "absorption", "texture"}));
+                                                             "transmission", "ior", "absorption", "texture",
+                                                             "checker"}));
   EXPECT_EQ(keysOf(defs["transform"]), (std::set<std::string>{"translate", "rotate", "scale", "matrix"}));
 }
 

@@ -1,5 +1,8 @@
 #include "raytrace/embree_csg.h"
 
+#include "engine/scene_loader.h"
+#include "raytrace/embree_scene.h"
+
 #include <embree3/rtcore.h>
 #include <gtest/gtest.h>
 
@@ -140,6 +143,63 @@ TEST(EmbreeCsg, BoundsFollowTheOperation) {
   EXPECT_NEAR(csg.value()->worldBounds[0].lower.x, 9.0f, 1e-4f);  // a difference: its first operand's box
   EXPECT_NEAR(csg.value()->worldBounds[1].lower.x, 0.5f, 1e-4f);  // an intersection: the overlap
   EXPECT_NEAR(csg.value()->worldBounds[1].upper.x, 1.0f, 1e-4f);
+}
+
+TEST(EmbreeCsg, EmbreeSceneTracesTreesBesideShapes) {
+  Scene scene = twoTrees();
+  scene.shapes.push_back({Sphere{Vec3(0, 5, 0), 1.0f}, {}, 0, "plain sphere"});
+  const auto built = EmbreeScene::build(scene);
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  const EmbreeScene& embree = *built.value();
+  RayHit hit;
+  // From inside the box's cavity up: the cavity wall, as a CSG surface with the cavity's material.
+  const Ray up{Vec3(10, 0, 0), 0.0f, Vec3(0, 1, 0), kInfinity};
+  ASSERT_TRUE(embree.intersect(up, hit));
+  SurfaceHit s = embree.surface(up, hit);
+  EXPECT_EQ(s.kind, SurfaceKind::Csg);
+  EXPECT_EQ(s.object, 0u);
+  EXPECT_EQ(s.material, 1u);
+  EXPECT_NEAR(s.t, 0.5f, 1e-5f);
+  EXPECT_TRUE(s.frontFace);  // the wall faces into the cavity, towards the ray
+  // The lens, then the plain sphere above it.
+  const Ray right{Vec3(-5, 0, 0), 0.0f, Vec3(1, 0, 0), kInfinity};
+  ASSERT_TRUE(embree.intersect(right, hit));
+  s = embree.surface(right, hit);
+  EXPECT_EQ(s.kind, SurfaceKind::Csg);
+  EXPECT_EQ(s.object, 1u);
+  EXPECT_NEAR(s.p.x, 0.5f, 1e-5f);
+  const Ray down{Vec3(0, 10, 0), 0.0f, Vec3(0, -1, 0), kInfinity};
+  ASSERT_TRUE(embree.intersect(down, hit));
+  EXPECT_EQ(embree.surface(down, hit).kind, SurfaceKind::Shape);
+  EXPECT_TRUE(embree.occluded(Ray{Vec3(-5, 0, 0), 0.0f, Vec3(1, 0, 0), 6.0f}));
+  EXPECT_FALSE(embree.occluded(Ray{Vec3(-5, 0, 0), 0.0f, Vec3(1, 0, 0), 5.4f}));
+}
+
+TEST(EmbreeCsg, ShowcaseSceneLoadsAndTraces) {
+  Diagnostics diagnostics;
+  const Result<Scene> scene = loadScene(PENUMBRA_SOURCE_DIR "/scenes/csg.json", diagnostics);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  ASSERT_EQ(scene->csgs.size(), 4u);
+  const auto built = EmbreeScene::build(scene.value());
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  // Rays from the camera's eye towards each tree's placement: some hit that
+  // tree (others pass through its holes), and every CSG hit faces the eye.
+  const Vec3 centres[4] = {Vec3(-4.5f, 0, 0), Vec3(-1.5f, 0.4f, 0.5f), Vec3(1.5f, 0, 0), Vec3(4.5f, 0, 0)};
+  for (std::uint32_t i = 0; i < 4; ++i) {
+    int hits = 0;
+    for (int a = -2; a <= 2; ++a)
+      for (int b = -2; b <= 2; ++b) {
+        const Vec3 target = centres[i] + Vec3(0.3f * a, 0.3f * b, 0.0f);
+        const Ray ray{scene->camera.eye, 0.0f, target - scene->camera.eye, kInfinity};
+        RayHit hit;
+        if (!built.value()->intersect(ray, hit)) continue;
+        const SurfaceHit s = built.value()->surface(ray, hit);
+        if (s.kind != SurfaceKind::Csg) continue;
+        EXPECT_TRUE(s.frontFace) << scene->csgs[s.object].name;
+        if (s.object == i) ++hits;
+      }
+    EXPECT_GT(hits, 5) << scene->csgs[i].name;
+  }
 }
 
 }  // namespace

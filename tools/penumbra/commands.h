@@ -12,6 +12,7 @@ using Runner = std::function<int()>;
 
 Runner addRenderCommand(CLI::App& app);
 Runner addInfoCommand(CLI::App& app);
+Runner addRadiosityCommand(CLI::App& app);
 
 /// Prints "penumbra: error: <message>" once on stderr; returns the exit status for errors.
 int reportError(const std::string& message);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
 
   penumbra::cli::Runner render = penumbra::cli::addRenderCommand(app);
   penumbra::cli::Runner info = penumbra::cli::addInfoCommand(app);
+  penumbra::cli::Runner radiosity = penumbra::cli::addRadiosityCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -23,5 +24,6 @@ int main(int argc, char** argv) {
   penumbra::initLogging(verbose);
   if (app.got_subcommand("render")) return render();
   if (app.got_subcommand("info")) return info();
+  if (app.got_subcommand("radiosity")) return radiosity();
   return 2;
 }

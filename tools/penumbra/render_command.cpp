@@ -27,6 +27,10 @@ struct RenderArgs {
   std::optional<float> minWeight;
   std::optional<float> exposure;
   std::optional<std::string> toneMap;
+  std::optional<float> adaptive;
+  std::optional<std::string> fresnel;
+  std::optional<float> ambient;
+  std::optional<int> lightSamples;
   int threads = 0;
   std::string device = "cpu";
   std::string statsFile;
@@ -43,6 +47,10 @@ void applyOverrides(const RenderArgs& a, RenderSettings& s) {
   if (a.minWeight) s.minWeight = *a.minWeight;
   if (a.exposure) s.exposure = *a.exposure;
   if (a.toneMap) s.toneMap = *a.toneMap;
+  if (a.adaptive) s.adaptiveThreshold = *a.adaptive;
+  if (a.fresnel) s.fresnel = *a.fresnel;
+  if (a.ambient) s.ambient = *a.ambient;
+  if (a.lightSamples) s.lightSamples = *a.lightSamples;
 }
 
 int runRender(const RenderArgs& a) {
@@ -97,11 +105,20 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output,
                   "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, .pfm")
       ->required();
-  cmd->add_option("--integrator", args->integrator, "raycast (more with later modules)");
+  cmd->add_option("--integrator", args->integrator, "raycast, whitted or path (more with later modules)");
   cmd->add_option("--spp", args->spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--max-depth", args->maxDepth, "Bounces: 0 shows only what primary rays see")->check(CLI::Range(0, 1024));
   cmd->add_option("--min-weight", args->minWeight, "Ray-tree branches below this throughput are not traced")
       ->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--adaptive", args->adaptive,
+                  "whitted: pixels whose samples' contrast exceeds THRESHOLD get up to 4x the samples; 0 = off")
+      ->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--fresnel", args->fresnel, "whitted: exact or schlick Fresnel weights")
+      ->check(CLI::IsMember({"exact", "schlick"}));
+  cmd->add_option("--ambient", args->ambient, "whitted: ambient radiance times the diffuse reflectance")
+      ->check(CLI::Range(0.0f, 1e6f));
+  cmd->add_option("--light-samples", args->lightSamples, "Shadow rays per area light per shading point")
+      ->check(CLI::Range(0, 1 << 16));
   cmd->add_option("--threads", args->threads, "Worker threads; 0 uses every core")->check(CLI::Range(0, 4096));
   cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   cmd->add_option("--seed", args->seed, "Seed of every random choice");

@@ -1,0 +1,3 @@
+penumbra_library(csg
+  PUBLIC_DEPS penumbra::engine
+  PRIVATE_DEPS TBB::tbb spdlog::spdlog fmt::fmt)

@@ -1,0 +1,43 @@
+#pragma once
+// Ray-by-ray comparison of two tracers' answers on the same rays: the
+// acceptance rule of the GPU traversal (issue 6). Two closest hits agree when
+// they name the same triangle; they tie when they name different triangles at
+// distances within 1e-5 relative (a shared edge, a vertex, coplanar overlap).
+// A hit on one side and a miss on the other is never a tie.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cuda/bvh_traverse.h"
+#include "cuda/ray_sets.h"
+
+namespace penumbra::cuda {
+
+inline constexpr float kTieRelativeDistance = 1e-5f;
+
+struct HitComparison {
+  std::size_t rays = 0;
+  std::size_t sameTriangle = 0;  // both miss, or both name the same triangle
+  std::size_t ties = 0;          // different triangles, distances within kTieRelativeDistance
+  std::size_t mismatches = 0;    // anything else: a hit against a miss, or different distances
+  std::size_t firstMismatch = std::size_t(-1);
+  /// Mismatches by which side went farther (a miss counts as infinitely far):
+  /// where the reference went farther it passed something the candidate hit,
+  /// as a non-watertight test leaking through an edge does.
+  std::size_t referenceFarther = 0;
+  std::size_t candidateFarther = 0;
+  double largestSameTriangleDistanceError = 0.0;  // relative, over rays naming the same triangle
+
+  double sameFraction() const { return rays ? double(sameTriangle) / double(rays) : 1.0; }
+  /// The acceptance rule: >= 99.99% identical and every difference a tie.
+  bool acceptable() const { return mismatches == 0 && sameFraction() >= 0.9999; }
+  std::string summary() const;
+};
+
+HitComparison compareClosestHits(const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits);
+
+/// Occlusion answers; a difference counts as a mismatch (there is no distance to tie on).
+HitComparison compareOcclusion(const std::vector<std::uint8_t>& reference, const std::vector<std::uint8_t>& occluded);
+
+}  // namespace penumbra::cuda

@@ -1,0 +1,209 @@
+// The traversal kernels: cuda/bvh_traverse.h does the work per ray; this file
+// only schedules rays onto threads and moves data.
+#include "cuda/traverse.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "cuda/check.h"
+#include "cuda/device.h"
+#include "cuda/device_buffer.h"
+
+namespace penumbra::cuda {
+
+namespace {
+
+constexpr int kThreadsPerBlock = 128;
+constexpr int kWarpSize = 32;
+
+/// Ray is 32 bytes at a 32-byte stride from a cudaMalloc base: two 16-byte loads.
+__device__ inline Ray loadRay(const Ray* rays, int i) {
+  const float4* p = reinterpret_cast<const float4*>(rays + i);
+  const float4 a = __ldg(p), b = __ldg(p + 1);
+  Ray r;
+  r.origin = Vec3(a.x, a.y, a.z);
+  r.tMin = a.w;
+  r.direction = Vec3(b.x, b.y, b.z);
+  r.tMax = b.w;
+  return r;
+}
+
+template <bool AnyHit>
+__device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int i,
+                                GpuHit* hits, std::uint8_t* occluded) {
+  GpuHit hit;
+  const bool found = traverseBvh<AnyHit>(nodes, triangles, loadRay(rays, i), hit);
+  if constexpr (AnyHit) {
+    occluded[i] = found ? 1 : 0;
+  } else {
+    float4 out;
+    out.x = hit.t;
+    out.y = __uint_as_float(hit.triangle);
+    out.z = hit.u;
+    out.w = hit.v;
+    reinterpret_cast<float4*>(hits)[i] = out;
+  }
+}
+
+template <bool AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode* nodes, const GpuTriangle* triangles,
+                                                               const Ray* rays, int count, GpuHit* hits,
+                                                               std::uint8_t* occluded) {
+  const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
+  if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
+}
+
+template <bool AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const GpuBvhNode* nodes,
+                                                                         const GpuTriangle* triangles,
+                                                                         const Ray* rays, int count, GpuHit* hits,
+                                                                         std::uint8_t* occluded, int* nextRay) {
+  const int lane = int(threadIdx.x) & (kWarpSize - 1);
+  for (;;) {
+    int base = 0;
+    if (lane == 0) base = atomicAdd(nextRay, kWarpSize);
+    base = __shfl_sync(0xFFFFFFFFu, base, 0);
+    if (base >= count) return;
+    const int i = base + lane;
+    if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
+  }
+}
+
+/// What one launch needs resident on the device.
+struct DeviceBatch {
+  DeviceBuffer<GpuBvhNode> nodes;
+  DeviceBuffer<GpuTriangle> triangles;
+  DeviceBuffer<Ray> rays;
+  DeviceBuffer<GpuHit> hits;
+  DeviceBuffer<std::uint8_t> occluded;
+  DeviceBuffer<int> counter;
+  int persistentBlocks = 0;
+
+  Status prepare(const GpuBvh& bvh, const std::vector<Ray>& hostRays, TraceQuery query) {
+    if (Status s = nodes.upload(bvh.nodes); !s) return s;
+    if (Status s = triangles.upload(bvh.triangles); !s) return s;
+    if (Status s = rays.upload(hostRays); !s) return s;
+    if (query == TraceQuery::Closest) {
+      if (Status s = hits.allocate(hostRays.size()); !s) return s;
+    } else if (Status s = occluded.allocate(hostRays.size()); !s) {
+      return s;
+    }
+    if (Status s = counter.allocate(1); !s) return s;
+    int device = 0, sms = 0, perSm = 0;
+    CUDA_CHECK(cudaGetDevice(&device));
+    CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+    if (query == TraceQuery::Closest)
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<false>, kThreadsPerBlock, 0));
+    else
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>, kThreadsPerBlock, 0));
+    persistentBlocks = std::max(1, sms * perSm);
+    return {};
+  }
+
+  /// Queues one launch on the default stream.
+  Status launch(TraceQuery query, TraceScheduling scheduling) {
+    const int count = int(rays.size());
+    if (count == 0) return {};
+    if (scheduling == TraceScheduling::OneRayPerThread) {
+      const int blocks = (count + kThreadsPerBlock - 1) / kThreadsPerBlock;
+      if (query == TraceQuery::Closest) {
+        traceKernel<false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, hits.data(), nullptr);
+        CUDA_CHECK_LAUNCH(traceKernel<false>);
+      } else {
+        traceKernel<true><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, nullptr, occluded.data());
+        CUDA_CHECK_LAUNCH(traceKernel<true>);
+      }
+      return {};
+    }
+    CUDA_CHECK(cudaMemsetAsync(counter.data(), 0, sizeof(int)));
+    const int blocks = std::min(persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
+    if (query == TraceQuery::Closest) {
+      persistentTraceKernel<false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
+                                                                 hits.data(), nullptr, counter.data());
+      CUDA_CHECK_LAUNCH(persistentTraceKernel<false>);
+    } else {
+      persistentTraceKernel<true><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
+                                                                nullptr, occluded.data(), counter.data());
+      CUDA_CHECK_LAUNCH(persistentTraceKernel<true>);
+    }
+    return {};
+  }
+};
+
+Status checkInputs(const std::vector<Ray>& rays) {
+  if (rays.size() > std::size_t(std::numeric_limits<int>::max() - 2 * kWarpSize))
+    return Error{"trace: at most 2^31 - 65 rays in one batch"};
+  if (deviceCount() == 0) return Error{deviceDescription(0)};
+  return {};
+}
+
+/// Poisons the output so that an element the kernel failed to write shows.
+template <class T>
+Status poison(DeviceBuffer<T>& buffer) {
+  if (buffer.size() == 0) return {};
+  CUDA_CHECK(cudaMemset(buffer.data(), 0xCD, buffer.size() * sizeof(T)));
+  return {};
+}
+
+}  // namespace
+
+Result<std::vector<GpuHit>> traceClosest(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling) {
+  if (rays.empty()) return std::vector<GpuHit>{};
+  if (Status s = checkInputs(rays); !s) return Error{s.message()};
+  DeviceBatch batch;
+  if (Status s = batch.prepare(bvh, rays, TraceQuery::Closest); !s) return Error{s.message()};
+  if (Status s = poison(batch.hits); !s) return Error{s.message()};
+  if (Status s = batch.launch(TraceQuery::Closest, scheduling); !s) return Error{s.message()};
+  std::vector<GpuHit> hits;
+  if (Status s = batch.hits.download(hits); !s) return Error{s.message()};
+  return hits;
+}
+
+Result<std::vector<std::uint8_t>> traceAny(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling) {
+  if (rays.empty()) return std::vector<std::uint8_t>{};
+  if (Status s = checkInputs(rays); !s) return Error{s.message()};
+  DeviceBatch batch;
+  if (Status s = batch.prepare(bvh, rays, TraceQuery::Any); !s) return Error{s.message()};
+  if (Status s = poison(batch.occluded); !s) return Error{s.message()};
+  if (Status s = batch.launch(TraceQuery::Any, scheduling); !s) return Error{s.message()};
+  std::vector<std::uint8_t> occluded;
+  if (Status s = batch.occluded.download(occluded); !s) return Error{s.message()};
+  return occluded;
+}
+
+Result<TraceTiming> timeTrace(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
+                              const TraceBenchOptions& options) {
+  if (rays.empty()) return Error{"timeTrace: no rays"};
+  if (Status s = checkInputs(rays); !s) return Error{s.message()};
+  DeviceBatch batch;
+  if (Status s = batch.prepare(bvh, rays, query); !s) return Error{s.message()};
+  for (int i = 0; i < options.warmup; ++i)
+    if (Status s = batch.launch(query, options.scheduling); !s) return Error{s.message()};
+  cudaEvent_t start = nullptr, stop = nullptr;
+  if (cudaEventCreate(&start) != cudaSuccess || cudaEventCreate(&stop) != cudaSuccess)
+    return Error{"timeTrace: cudaEventCreate failed"};
+  std::vector<float> ms;
+  Status failure;
+  for (int i = 0; i < std::max(1, options.repeats) && failure; ++i) {
+    cudaEventRecord(start);
+    failure = batch.launch(query, options.scheduling);
+    cudaEventRecord(stop);
+    float elapsed = 0.0f;
+    if (cudaEventSynchronize(stop) != cudaSuccess || cudaEventElapsedTime(&elapsed, start, stop) != cudaSuccess)
+      failure = Error{"timeTrace: event timing failed"};
+    ms.push_back(elapsed);
+  }
+  cudaEventDestroy(start);
+  cudaEventDestroy(stop);
+  if (!failure) return Error{failure.message()};
+  std::sort(ms.begin(), ms.end());
+  TraceTiming timing;
+  timing.repeats = int(ms.size());
+  timing.medianMs = ms[ms.size() / 2];
+  timing.minMs = ms.front();
+  timing.maxMs = ms.back();
+  timing.rays = rays.size();
+  return timing;
+}
+
+}  // namespace penumbra::cuda

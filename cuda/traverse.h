@@ -1,0 +1,49 @@
+#pragma once
+// Batches of rays traced through a GpuBvh on the CUDA device: closest hit and
+// any hit (shadow rays). Plain C++: no CUDA header. Each call uploads what it
+// needs and waits for the answers; the timed variant keeps the BVH and rays
+// resident and launches the kernel repeatedly.
+#include <cstdint>
+#include <vector>
+
+#include "cuda/bvh_build.h"
+#include "cuda/bvh_traverse.h"
+#include "engine/ray.h"
+#include "engine/status.h"
+
+namespace penumbra::cuda {
+
+enum class TraceQuery : std::uint8_t { Closest, Any };
+
+/// One ray per thread in a grid that covers the batch, or Aila & Laine's
+/// persistent threads: a grid that just fills the GPU, whose warps take 32
+/// rays at a time from a global atomic counter until the batch is done.
+enum class TraceScheduling : std::uint8_t { OneRayPerThread, PersistentThreads };
+
+/// The closest hit of every ray, in TriangleSoup numbering (GpuHit::triangle).
+Result<std::vector<GpuHit>> traceClosest(const GpuBvh& bvh, const std::vector<Ray>& rays,
+                                         TraceScheduling scheduling = TraceScheduling::PersistentThreads);
+/// 1 where anything lies in (tMin, tMax), 0 elsewhere.
+Result<std::vector<std::uint8_t>> traceAny(const GpuBvh& bvh, const std::vector<Ray>& rays,
+                                           TraceScheduling scheduling = TraceScheduling::PersistentThreads);
+
+struct TraceTiming {
+  double medianMs = 0.0;  // kernel time per batch, cudaEvent timing
+  double minMs = 0.0;
+  double maxMs = 0.0;
+  int repeats = 0;
+  double mraysPerSecond() const { return medianMs > 0.0 ? double(rays) / (medianMs * 1e3) : 0.0; }
+  std::size_t rays = 0;
+};
+
+struct TraceBenchOptions {
+  TraceScheduling scheduling = TraceScheduling::PersistentThreads;
+  int warmup = 3;
+  int repeats = 20;
+};
+
+/// Times the kernel alone (no transfers): warm-up launches, then the median of `repeats`.
+Result<TraceTiming> timeTrace(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
+                              const TraceBenchOptions& options = {});
+
+}  // namespace penumbra::cuda

@@ -1,0 +1,25 @@
+#pragma once
+// Display of a radiosity solution: vertex radiosities by area-weighted
+// averaging of the elements around each vertex (vertices are shared inside a
+// patch only, so creases between patches stay sharp), Gouraud-interpolated
+// across each element, seen through the scene's camera with the z-buffer.
+// Radiance is B / pi (Lambertian). This is the preview path; the ray-traced
+// display (`render --integrator radiosity`) is another module's.
+#include <span>
+#include <vector>
+
+#include "engine/camera.h"
+#include "engine/image.h"
+#include "radiosity/mesher.h"
+
+namespace penumbra {
+
+/// B at every mesh vertex: sum of A_e B_e over the elements using it, over their area.
+std::vector<DVec3> vertexRadiosity(const RadiosityMesh& mesh, std::span<const DVec3> elementRadiosity);
+
+/// The camera's view of the mesh, radiance B / pi per pixel, `supersampling`^2
+/// z-buffer samples per pixel (box-filtered); black where no element is seen.
+Image renderRadiosityImage(const RadiosityMesh& mesh, std::span<const DVec3> vertexB, const Camera& camera,
+                           int supersampling = 2);
+
+}  // namespace penumbra

@@ -1,0 +1,63 @@
+#include "radiosity/memory.h"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+#include <fstream>
+#include <string>
+
+#include "radiosity/system.h"
+
+namespace penumbra {
+
+std::optional<double> availableMemoryBytes() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0.0;
+  std::string unit;
+  while (meminfo >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024.0;
+  return std::nullopt;
+}
+
+Status checkDenseFormFactorsFit(std::size_t n, double availableBytes, double fraction) {
+  const double needed = FormFactorMatrix::bytesFor(n);
+  const double usable = fraction * availableBytes;
+  if (needed <= usable) return {};
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  const double fittingElements = std::floor(std::sqrt(usable / sizeof(float)));
+  return Error{fmt::format(
+      "the dense form-factor matrix for {} elements needs {:.2f} GiB ({} x {} floats) but only {:.2f} GiB of the "
+      "{:.2f} GiB available may be used; use larger elements (raise radiosity.max_element_area so that at most {:.0f} "
+      "elements remain, an area {:.1f} times larger) or --solver southwell, which computes one row of F at a time "
+      "in O(n) memory",
+      n, needed / gib, n, n, usable / gib, availableBytes / gib, fittingElements,
+      double(n) / std::max(1.0, fittingElements))};
+}
+
+double measureReadBandwidth(std::size_t bytes) {
+  std::vector<float> buffer(std::max<std::size_t>(bytes / sizeof(float), 1024), 1.0f);
+  double best = 0.0;
+  for (int pass = 0; pass < 4; ++pass) {
+    const auto start = std::chrono::steady_clock::now();
+    const double sum = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, buffer.size(), 1 << 16), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& r, double acc) {
+          float local = 0.0f;
+          for (std::size_t k = r.begin(); k != r.end(); ++k) local += buffer[k];
+          return acc + local;
+        },
+        [](double a, double b) { return a + b; });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (sum != double(buffer.size())) return 0.0;  // keeps the reads from being optimised away
+    if (seconds > 0.0) best = std::max(best, double(buffer.size() * sizeof(float)) / seconds);
+  }
+  return best;
+}
+
+}  // namespace penumbra

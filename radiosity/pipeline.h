@@ -1,0 +1,64 @@
+#pragma once
+// The whole radiosity solve of a scene in one call, for the CLI and for
+// programs that embed the library: mesh, form factors (dense, or rows on
+// demand when the dense matrix would not fit and the solver can do without),
+// the checks on F, the solve, and the figures of the run.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "engine/diagnostics.h"
+#include "engine/scene.h"
+#include "engine/stats.h"
+#include "engine/status.h"
+#include "radiosity/form_factors.h"
+#include "radiosity/mesher.h"
+#include "radiosity/solver.h"
+#include "radiosity/system.h"
+
+namespace penumbra {
+
+struct RadiosityOptions {
+  RadiositySettings settings;  // the scene's radiosity section with the command line's overrides
+  std::uint64_t seed = 1;
+  /// The memory F may use; nullopt reads MemAvailable (80% of it is used).
+  std::optional<double> availableBytes;
+  /// Keep F after the solve (for --matrix); forces the dense path.
+  bool keepMatrix = false;
+  /// Jacobi only: measure this machine's read bandwidth after the solve and
+  /// report seconds per iteration against n^2 * 4 bytes over it.
+  bool measureBandwidth = false;
+  /// Called after every solver iteration.
+  std::function<void(const IterationReport&)> onIteration;
+};
+
+struct RadiosityResult {
+  RadiosityMesh mesh;
+  RadiositySystem system;
+  std::optional<FormFactorMatrix> formFactors;  // absent on the on-demand path or unless kept
+  std::optional<FormFactorChecks> checks;       // absent on the on-demand path
+  Solution solution;
+  Stats stats;
+};
+
+/// Runs everything; an unknown method or solver, a matrix too large for the
+/// memory, a system with no steady state or an Embree failure gives one Error.
+Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
+
+/// Power balance of a solution, per channel (W when the scene is in metres):
+/// emitted = absorbed + escaped when F is reciprocal and the solve exact.
+struct EnergyBalance {
+  DVec3 emitted{0.0};   // sum_i A_i E_i
+  DVec3 absorbed{0.0};  // sum_j (1 - rho_j) * (power arriving at j = sum_i A_i B_i F_ij)
+  DVec3 escaped{0.0};   // sum_i A_i B_i (1 - sum_j F_ij): leaves through openings or onto back faces
+};
+EnergyBalance energyBalance(const RadiositySystem& system, const FormFactorMatrix& f, std::span<const DVec3> b);
+
+/// The CSV files of the CLI contract (design.md), header row first.
+std::string patchesCsv(const RadiosityMesh& mesh, const RadiositySystem& system, std::span<const DVec3> b);
+std::string matrixCsv(const FormFactorMatrix& f);
+std::string reportCsv(const Solution& solution);
+
+}  // namespace penumbra

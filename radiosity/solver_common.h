@@ -1,0 +1,42 @@
+#pragma once
+// Pieces the solvers share (internal to radiosity/): the gather product, norms,
+// the clock and the bookkeeping of reports and the iteration limit.
+#include <chrono>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "radiosity/solver.h"
+
+namespace penumbra::detail {
+
+/// B split by channel, so the gather loop reads three contiguous arrays.
+struct ChannelVectors {
+  std::vector<double> c[3];
+  explicit ChannelVectors(std::size_t n) : c{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)} {}
+  void assign(std::span<const DVec3> v);
+  DVec3 at(std::size_t i) const { return {c[0][i], c[1][i], c[2][i]}; }
+};
+
+/// out_i = sum_j F_ij b_j, rows in parallel.
+void gather(const FormFactorMatrix& f, const ChannelVectors& b, std::vector<DVec3>& out);
+double norm(std::span<const DVec3> v);
+/// ||E + rho G - B|| with G = F B already gathered.
+double residualNorm(const RadiositySystem& s, std::span<const DVec3> gathered, std::span<const DVec3> b);
+
+class SolveClock {
+ public:
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// Records a report row and passes it to the caller's callback.
+void record(Solution& solution, const SolveOptions& options, const IterationReport& report);
+/// Sets converged or the iteration-limit warning (also logged) at the end of a solve.
+void finish(Solution& solution, const SolveOptions& options, const std::string& solver);
+/// For a system without emission: B = 0, converged at iteration 0.
+bool solvedTrivially(const RadiositySystem& system, const SolveOptions& options, Solution& solution);
+
+}  // namespace penumbra::detail

@@ -1,0 +1,481 @@
+// Whitted's recursive ray tracer (1980): at every hit, local illumination
+// (ambient, Lambert, normalised Phong) from every light with shadow rays,
+// plus a reflected ray for mirrors and a refracted one for dielectrics,
+// weighted by the Fresnel reflectance and transmittance: a binary ray tree
+// per camera ray.
+//
+//   setting            meaning here
+//   spp                camera rays per pixel, stratified and jittered
+//   adaptiveThreshold  pixels whose samples' contrast exceeds it get
+//                      kAdaptiveRounds times as many (0 = off)
+//   maxDepth           reflections and refractions along a branch
+//   minWeight          a branch whose accumulated weight is below it is cut
+//   lightSamples       shadow rays per area light per hit (soft shadows)
+//   ambient            constant ambient radiance, times the diffuse reflectance
+//   fresnel            exact | schlick
+//
+// Shadow rays pass through transmissive surfaces, attenuated by the surface's
+// transmission colour and Fresnel transmittance at each crossing and by
+// Beer-Lambert absorption between crossings, but they are not refracted: the
+// usual "transparent shadows" approximation. Light focused by glass
+// (caustics) is not found; the path tracer finds it.
+//
+// The tree is walked depth-first with an explicit fixed-size stack: no
+// recursion and no heap per ray. Each node carries the stack of media its ray
+// is inside (raytrace/media_stack.h), so nested dielectrics see the right
+// pair of indices. Camera rays go out in 16-ray packets as in raycast.cpp,
+// and so do the shadow rays of their hits (only blocked ones then walk their
+// crossings one by one); the rest of each tree is traced one ray at a time.
+#include <algorithm>
+
+#include "engine/rng.h"
+#include "raytrace/area_lights.h"
+#include "raytrace/camera_sample.h"
+#include "raytrace/dielectric.h"
+#include "raytrace/direct_lighting.h"
+#include "raytrace/embree_scene.h"
+#include "raytrace/integrator.h"
+#include "raytrace/media_stack.h"
+#include "raytrace/phong.h"
+
+namespace penumbra {
+
+namespace {
+
+/// Adaptive sampling takes at most this many rounds of spp samples per pixel.
+constexpr int kAdaptiveRounds = 4;
+/// The deepest tree the fixed stack holds; deeper max_depth settings are clamped to it.
+constexpr int kMaxTreeDepth = 62;
+/// Shadow rays towards a point stop this fraction short of it (as in direct_lighting.cpp).
+constexpr float kShadowEpsilon = 1e-4f;
+/// Surfaces a transparent shadow ray crosses before it gives up and counts as blocked.
+constexpr int kMaxShadowCrossings = 16;
+
+struct TreeNode {
+  Ray ray;
+  Rgb weight;
+  int depth;
+  MediaStack media;
+};
+
+/// A stack slot left uninitialised until a node is pushed: constructing all
+/// 64 nodes per camera ray would cost more than most trees.
+union TreeSlot {
+  TreeSlot() {}
+  TreeNode node;
+};
+
+float luminance(const Rgb& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+class WhittedIntegrator final : public Integrator {
+ public:
+  const char* name() const override { return "whitted"; }
+  Status prepare(const RenderContext& context, Stats& stats) override;
+  void renderTile(const TileContext& tile, TileBuffer& out) const override;
+
+ private:
+  struct Block {
+    int px[16], py[16];
+    bool inside[16];
+  };
+  /// Traces sample `s` (of pattern `count`) for the active lanes and adds it to the film.
+  void traceSamples(const RenderContext& context, const Block& block, const bool* active, std::uint32_t s,
+                    std::uint32_t count, TileBuffer& out, Rgb* radiance, std::uint64_t* nodes) const;
+  /// The tree below a camera ray whose hit's shading record and local light
+  /// (for surfaces that have any; else null) the packet pass already found.
+  Rgb traceTree(const RenderContext& context, const Ray& primary, const RayHit& primaryHit,
+                const SurfaceHit& primarySurface, const Rgb* primaryLocal, Pcg32& rng, RayCounters& rays,
+                std::uint64_t& nodes) const;
+  /// localLight for 16 points at once, each light's shadow rays as one packet.
+  void localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active, Pcg32* rngs,
+                    Rgb* sums, RayCounters& rays) const;
+  Rgb localLight(const RenderContext& context, const ShadingPoint& sp, Pcg32& rng, RayCounters& rays) const;
+  /// The fraction of light that crosses from `origin` to `target` (or to infinity along it).
+  Rgb transmittance(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
+                    RayCounters& rays) const;
+  /// The same for a ray already known to be blocked: walks its crossings.
+  Rgb crossings(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
+                RayCounters& rays) const;
+
+  bool anyTransmissive_ = false;
+  FresnelMode fresnel_ = FresnelMode::Exact;
+};
+
+Status WhittedIntegrator::prepare(const RenderContext& context, Stats& /*stats*/) {
+  if (context.settings.fresnel == "exact") fresnel_ = FresnelMode::Exact;
+  else if (context.settings.fresnel == "schlick") fresnel_ = FresnelMode::Schlick;
+  else return Error{"fresnel is \"" + context.settings.fresnel + "\"; it must be exact or schlick"};
+  anyTransmissive_ = std::any_of(context.scene->materials.begin(), context.scene->materials.end(),
+                                 [](const Material& m) { return m.hasTransmission(); });
+  return {};
+}
+
+void WhittedIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const {
+  const RenderContext& context = *tile.render;
+  const TileRect& r = tile.rect;
+  const std::uint32_t spp = context.samplesPerPixel;
+  const float threshold = context.settings.adaptiveThreshold;
+  for (int by = r.y0; by < r.y1; by += 4)
+    for (int bx = r.x0; bx < r.x1; bx += 4) {
+      Block block;
+      for (int i = 0; i < 16; ++i) {
+        block.px[i] = bx + (i & 3);
+        block.py[i] = by + (i >> 2);
+        block.inside[i] = r.contains(block.px[i], block.py[i]);
+      }
+      std::uint64_t nodes[16] = {};
+      float lo[16], hi[16];
+      std::fill(lo, lo + 16, kInfinity);
+      std::fill(hi, hi + 16, 0.0f);
+      Rgb radiance[16];
+      for (std::uint32_t s = 0; s < spp; ++s) {
+        traceSamples(context, block, block.inside, s, spp, out, radiance, nodes);
+        for (int i = 0; i < 16; ++i) {
+          lo[i] = std::min(lo[i], luminance(radiance[i]));
+          hi[i] = std::max(hi[i], luminance(radiance[i]));
+        }
+      }
+      if (threshold > 0.0f) {
+        // Mitchell's contrast (max - min) / (max + min) of the first round decides.
+        bool refine[16];
+        for (int i = 0; i < 16; ++i) {
+          refine[i] = block.inside[i] && hi[i] > 0.0f && (hi[i] - lo[i]) / (hi[i] + lo[i]) > threshold;
+          out.rays.adaptivePixels += refine[i] ? 1 : 0;
+        }
+        if (std::any_of(refine, refine + 16, [](bool b) { return b; }))
+          for (std::uint32_t s = spp; s < spp * kAdaptiveRounds; ++s)
+            traceSamples(context, block, refine, s, spp, out, radiance, nodes);
+      }
+      for (int i = 0; i < 16; ++i) {
+        if (!block.inside[i]) continue;
+        out.rays.treePixels += 1;
+        out.rays.treeNodes += nodes[i];
+        out.rays.treeMaxNodes = std::max(out.rays.treeMaxNodes, nodes[i]);
+      }
+    }
+}
+
+void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& block, const bool* active,
+                                     std::uint32_t s, std::uint32_t count, TileBuffer& out, Rgb* radiance,
+                                     std::uint64_t* nodes) const {
+  const std::uint32_t width = std::uint32_t(context.scene->camera.width);
+  Pcg32 rngs[16];
+  Ray rays[16];
+  float weights[16] = {};
+  int lanes = 0;
+  for (int i = 0; i < 16; ++i) {
+    radiance[i] = Rgb(0.0f);
+    if (!active[i]) continue;
+    ++lanes;
+    rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s);
+    const CameraSample c =
+        cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
+    rays[i] = c.ray;
+    weights[i] = c.filterWeight;
+  }
+  RayHit hits[16];
+  context.embree->intersect16(rays, active, hits, Coherence::Coherent);
+  out.rays.primary += std::uint64_t(lanes);
+  const std::vector<Material>& materials = context.scene->materials;
+  SurfaceHit surfaces[16];
+  Material locals[16];
+  ShadingPoint points[16];
+  bool lit[16];
+  for (int i = 0; i < 16; ++i) {
+    lit[i] = false;
+    if (!active[i] || !hits[i].hit()) continue;
+    surfaces[i] = context.embree->surface(rays[i], hits[i]);
+    const Material& m = materials[surfaces[i].material];
+    if (!m.hasDiffuse() && !m.hasSpecular()) continue;
+    locals[i] = m;
+    locals[i].diffuse = m.diffuseAt(surfaces[i].p, surfaces[i].ng);
+    points[i] = makeShadingPoint(surfaces[i], rays[i], locals[i]);
+    lit[i] = true;
+  }
+  Rgb local[16];
+  localLight16(context, points, lit, rngs, local, out.rays);
+  for (int i = 0; i < 16; ++i) {
+    if (!active[i]) continue;
+    radiance[i] = traceTree(context, rays[i], hits[i], surfaces[i], lit[i] ? &local[i] : nullptr, rngs[i], out.rays,
+                            nodes[i]);
+    out.film.addSample(block.px[i], block.py[i], radiance[i], weights[i]);
+  }
+}
+
+Rgb WhittedIntegrator::traceTree(const RenderContext& context, const Ray& primary, const RayHit& primaryHit,
+                                 const SurfaceHit& primarySurface, const Rgb* primaryLocal, Pcg32& rng,
+                                 RayCounters& rays, std::uint64_t& nodes) const {
+  const EmbreeScene& embree = *context.embree;
+  const std::vector<Material>& materials = context.scene->materials;
+  const RenderSettings& settings = context.settings;
+  const int maxDepth = std::min(settings.maxDepth, kMaxTreeDepth);
+
+  TreeSlot stack[kMaxTreeDepth + 2];
+  int size = 0;
+  stack[size++].node = TreeNode{primary, Rgb(1.0f), 0, MediaStack{}};
+  Rgb radiance(0.0f);
+  bool first = true;
+
+  // Children are pushed only when both rules let them through; cuts are counted once per branch.
+  auto push = [&](const Ray& ray, const Rgb& weight, int depth, const MediaStack& media) {
+    if (maxComponent(weight) <= 0.0f) return;
+    if (depth > maxDepth) {
+      ++rays.cutByDepth;
+      return;
+    }
+    if (maxComponent(weight) < settings.minWeight) {
+      ++rays.cutByWeight;
+      return;
+    }
+    stack[size++].node = TreeNode{ray, weight, depth, media};
+  };
+
+  while (size > 0) {
+    const TreeNode node = stack[--size].node;
+    RayHit hit;
+    if (first) {
+      hit = primaryHit;
+      first = false;
+    } else {
+      embree.intersect(node.ray, hit);
+      ++rays.secondary;
+    }
+    ++nodes;
+    if (!hit.hit()) continue;  // the background is black
+
+    const bool isPrimary = node.depth == 0;
+    const SurfaceHit h = isPrimary ? primarySurface : embree.surface(node.ray, hit);
+    const std::uint32_t materialId = h.material;
+    const Material& m = materials[materialId];
+    Rgb weight = node.weight;
+    const Rgb sigma = node.media.absorption();
+    if (maxComponent(sigma) > 0.0f) {
+      const float distance = h.t * glm::length(node.ray.direction);
+      weight *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
+    }
+    if (h.frontFace && m.isEmissive()) radiance += weight * m.emission;
+
+    ShadingPoint sp = makeShadingPoint(h, node.ray, m);
+    if (m.hasDiffuse() || m.hasSpecular()) {
+      Material local = m;
+      local.diffuse = m.diffuseAt(h.p, h.ng);
+      sp.material = &local;
+      const Rgb direct = isPrimary ? (primaryLocal ? *primaryLocal : Rgb(0.0f)) : localLight(context, sp, rng, rays);
+      radiance += weight * (direct + settings.ambient * local.diffuse);
+      sp.material = &m;
+    }
+
+    const Vec3 d = glm::normalize(node.ray.direction);
+    const Vec3 ngFront = h.ng;  // offsetRayOrigin chooses the side from the direction
+    Rgb reflectWeight = weight * m.mirror;
+    if (m.hasTransmission()) {
+      const bool entering = h.frontFace;
+      const float etaI = node.media.iorHere(m.ior, entering);
+      const float etaT = node.media.iorBeyond(materialId, m.ior, entering);
+      const float cosI = glm::clamp(-glm::dot(d, sp.n), 0.0f, 1.0f);
+      Vec3 t;
+      float f = 1.0f;
+      if (refractDirection(d, sp.n, etaI, etaT, t)) {
+        f = fresnelReflectance(fresnel_, cosI, etaI, etaT);
+        MediaStack inside = node.media;
+        inside.cross(Medium{materialId, m.ior, m.absorption}, entering);
+        const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, t);
+        push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), node.depth + 1, inside);
+      }
+      reflectWeight += weight * f;
+    }
+    if (maxComponent(reflectWeight) > 0.0f) {
+      Vec3 r = reflectDirection(d, sp.n);
+      if (glm::dot(r, sp.ng) <= 0.0f) r = reflectDirection(d, sp.ng);  // a shading normal tipped it under the surface
+      const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, r);
+      push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, node.depth + 1, node.media);
+    }
+  }
+  return radiance;
+}
+
+/// f cos(theta) for light arriving along wi; zero from below either normal.
+Rgb reflected(const ShadingPoint& sp, const Vec3& wi) {
+  const float cosShading = glm::dot(sp.n, wi);
+  if (cosShading <= 0.0f || glm::dot(sp.ng, wi) <= 0.0f) return Rgb(0.0f);
+  return phongBrdf(*sp.material, sp.n, sp.wo, wi) * cosShading;
+}
+
+Rgb WhittedIntegrator::localLight(const RenderContext& context, const ShadingPoint& sp, Pcg32& rng,
+                                  RayCounters& rays) const {
+  const Lights& lights = context.scene->lights;
+  Rgb sum(0.0f);
+  auto towards = [&](const Vec3& wi, const Vec3& target, bool towardsPoint, const Rgb& c) {
+    if (maxComponent(c) <= 0.0f) return;
+    const Vec3 origin = offsetRayOrigin(sp.p, sp.pError, sp.ng, wi);
+    sum += c * transmittance(context, origin, towardsPoint ? target : wi, towardsPoint, rays);
+  };
+  for (const PointLight& light : lights.points) {
+    const Vec3 toLight = light.position - sp.p;
+    const float d2 = glm::dot(toLight, toLight);
+    const Vec3 wi = toLight / std::sqrt(d2);
+    towards(wi, light.position, true, reflected(sp, wi) * light.intensity / d2);
+  }
+  for (const SpotLight& light : lights.spots) {
+    const Vec3 toLight = light.position - sp.p;
+    const float d2 = glm::dot(toLight, toLight);
+    const Vec3 wi = toLight / std::sqrt(d2);
+    const float falloff = spotFalloff(light, glm::dot(light.direction, -wi));
+    if (falloff > 0.0f) towards(wi, light.position, true, reflected(sp, wi) * light.intensity * (falloff / d2));
+  }
+  for (const DirectionalLight& light : lights.directionals)
+    towards(-light.direction, Vec3(0.0f), false, reflected(sp, -light.direction) * light.irradiance);
+
+  const AreaLights& areaLights = *context.areaLights;
+  const int samples = context.settings.lightSamples;
+  if (areaLights.empty() || samples <= 0) return sum;
+  const float perSample = 1.0f / float(samples);
+  for (int k = 0; k < samples; ++k) {
+    const float uSelect = rng.nextFloat();
+    const float ux = rng.nextFloat();
+    const float uy = rng.nextFloat();
+    AreaLightSample ls;
+    if (!areaLights.sample(sp.p, uSelect, Vec2(ux, uy), ls)) continue;
+    const Vec3 wi = glm::normalize(ls.p - sp.p);
+    towards(wi, ls.p, true, reflected(sp, wi) * ls.radiance * (perSample / ls.pdf));
+  }
+  return sum;
+}
+
+void WhittedIntegrator::localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active,
+                                     Pcg32* rngs, Rgb* sums, RayCounters& rays) const {
+  for (int i = 0; i < 16; ++i) sums[i] = Rgb(0.0f);
+  if (!std::any_of(active, active + 16, [](bool a) { return a; })) return;
+  Ray shadow[16];
+  bool trace[16];
+  Rgb contribution[16];
+  Vec3 target[16];
+  bool towardsPoint = true;
+  auto clear = [&] { std::fill(trace, trace + 16, false); };
+  auto set = [&](int i, const Vec3& wi, const Vec3& to, bool point, const Rgb& c) {
+    if (maxComponent(c) <= 0.0f) return;
+    const Vec3 origin = offsetRayOrigin(points[i].p, points[i].pError, points[i].ng, wi);
+    target[i] = point ? to : wi;
+    towardsPoint = point;
+    shadow[i] = point ? Ray{origin, 0.0f, to - origin, 1.0f - kShadowEpsilon} : Ray{origin, 0.0f, wi, kInfinity};
+    contribution[i] = c;
+    trace[i] = true;
+  };
+  auto resolve = [&] {
+    int count = 0;
+    for (bool t : trace) count += t ? 1 : 0;
+    if (count == 0) return;
+    bool blocked[16];
+    context.embree->occluded16(shadow, trace, blocked);
+    rays.shadow += std::uint64_t(count);
+    for (int i = 0; i < 16; ++i) {
+      if (!trace[i]) continue;
+      if (!blocked[i]) sums[i] += contribution[i];
+      else if (anyTransmissive_)
+        sums[i] += contribution[i] * crossings(context, shadow[i].origin, target[i], towardsPoint, rays);
+    }
+  };
+  const Lights& lights = context.scene->lights;
+  for (const PointLight& light : lights.points) {
+    clear();
+    for (int i = 0; i < 16; ++i) {
+      if (!active[i]) continue;
+      const Vec3 toLight = light.position - points[i].p;
+      const float d2 = glm::dot(toLight, toLight);
+      const Vec3 wi = toLight / std::sqrt(d2);
+      set(i, wi, light.position, true, reflected(points[i], wi) * light.intensity / d2);
+    }
+    resolve();
+  }
+  for (const SpotLight& light : lights.spots) {
+    clear();
+    for (int i = 0; i < 16; ++i) {
+      if (!active[i]) continue;
+      const Vec3 toLight = light.position - points[i].p;
+      const float d2 = glm::dot(toLight, toLight);
+      const Vec3 wi = toLight / std::sqrt(d2);
+      const float falloff = spotFalloff(light, glm::dot(light.direction, -wi));
+      if (falloff > 0.0f) set(i, wi, light.position, true, reflected(points[i], wi) * light.intensity * (falloff / d2));
+    }
+    resolve();
+  }
+  for (const DirectionalLight& light : lights.directionals) {
+    clear();
+    for (int i = 0; i < 16; ++i)
+      if (active[i]) set(i, -light.direction, Vec3(0.0f), false, reflected(points[i], -light.direction) * light.irradiance);
+    resolve();
+  }
+  const AreaLights& areaLights = *context.areaLights;
+  const int samples = context.settings.lightSamples;
+  if (areaLights.empty() || samples <= 0) return;
+  const float perSample = 1.0f / float(samples);
+  for (int k = 0; k < samples; ++k) {
+    clear();
+    for (int i = 0; i < 16; ++i) {
+      if (!active[i]) continue;
+      const float uSelect = rngs[i].nextFloat();
+      const float ux = rngs[i].nextFloat();
+      const float uy = rngs[i].nextFloat();
+      AreaLightSample ls;
+      if (!areaLights.sample(points[i].p, uSelect, Vec2(ux, uy), ls)) continue;
+      const Vec3 wi = glm::normalize(ls.p - points[i].p);
+      set(i, wi, ls.p, true, reflected(points[i], wi) * ls.radiance * (perSample / ls.pdf));
+    }
+    resolve();
+  }
+}
+
+Rgb WhittedIntegrator::transmittance(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
+                                     RayCounters& rays) const {
+  const EmbreeScene& embree = *context.embree;
+  auto rayFrom = [&](const Vec3& o) {
+    return towardsPoint ? Ray{o, 0.0f, target - o, 1.0f - kShadowEpsilon} : Ray{o, 0.0f, target, kInfinity};
+  };
+  // Most shadow rays see nothing at all: one occlusion query settles those,
+  // and only blocked ones walk their crossings with closest-hit queries.
+  ++rays.shadow;
+  if (!embree.occluded(rayFrom(origin))) return Rgb(1.0f);
+  return crossings(context, origin, target, towardsPoint, rays);
+}
+
+Rgb WhittedIntegrator::crossings(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
+                                 RayCounters& rays) const {
+  if (!anyTransmissive_) return Rgb(0.0f);
+  const EmbreeScene& embree = *context.embree;
+  auto rayFrom = [&](const Vec3& o) {
+    return towardsPoint ? Ray{o, 0.0f, target - o, 1.0f - kShadowEpsilon} : Ray{o, 0.0f, target, kInfinity};
+  };
+  const std::vector<Material>& materials = context.scene->materials;
+  Rgb t(1.0f);
+  Vec3 entry(0.0f);
+  for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
+    const Ray ray = rayFrom(origin);
+    RayHit hit;
+    ++rays.shadow;
+    if (!embree.intersect(ray, hit)) return t;
+    const SurfaceHit h = embree.surface(ray, hit);
+    const Material& m = materials[h.material];
+    if (!m.hasTransmission()) return Rgb(0.0f);
+    // Each crossing is taken between the material and vacuum: shadow rays keep no media stack.
+    const bool entering = h.frontFace;
+    const float cosI = std::abs(glm::dot(glm::normalize(ray.direction), h.ns));
+    const float f = entering ? fresnelReflectance(fresnel_, cosI, 1.0f, m.ior) : fresnelReflectance(fresnel_, cosI, m.ior, 1.0f);
+    t *= m.transmission * (1.0f - f);
+    if (entering) {
+      entry = h.p;
+    } else if (maxComponent(m.absorption) > 0.0f) {
+      const float distance = crossing > 0 ? glm::length(h.p - entry) : 0.0f;
+      t *= Rgb(std::exp(-m.absorption.x * distance), std::exp(-m.absorption.y * distance),
+               std::exp(-m.absorption.z * distance));
+    }
+    if (maxComponent(t) <= 0.0f) return t;
+    origin = offsetRayOrigin(h.p, h.pError, h.ng, ray.direction);
+  }
+  return Rgb(0.0f);
+}
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeWhittedIntegrator() { return std::make_unique<WhittedIntegrator>(); }
+
+}  // namespace penumbra

@@ -1,0 +1,209 @@
+// The flattened GPU BVH, traversed on the CPU by the kernels' own code, held
+// to closed-form answers and, ray by ray, to Embree.
+#include "cuda/bvh_build.h"
+
+#include <bit>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cuda/bvh_traverse.h"
+#include "cuda/hit_compare.h"
+#include "cuda/ray_sets.h"
+#include "cuda/test_scenes.h"
+#include "embree_reference.h"
+#include "engine/diagnostics.h"
+#include "engine/rng.h"
+#include "engine/scene_loader.h"
+
+namespace penumbra::cuda {
+namespace {
+
+GpuBvh build(const std::vector<Vec3>& vertices) {
+  Result<GpuBvh> bvh = buildGpuBvh(vertices);
+  EXPECT_TRUE(bvh.ok());
+  return std::move(bvh).value();
+}
+
+TEST(GpuBvh, SingleTriangleHitHasClosedFormDistanceAndBarycentrics) {
+  const GpuBvh bvh = build({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)});
+  // Straight down onto (0.25, 0.5) from z = 2: t = 2, weight of v1 = x, weight of v2 = y.
+  const std::vector<GpuHit> hits = traceClosestOnHost(bvh, {Ray{Vec3(0.25f, 0.5f, 2.0f), 0.0f, Vec3(0, 0, -1)}});
+  ASSERT_EQ(hits[0].triangle, 0u);
+  EXPECT_FLOAT_EQ(hits[0].t, 2.0f);
+  EXPECT_FLOAT_EQ(hits[0].u, 0.25f);
+  EXPECT_FLOAT_EQ(hits[0].v, 0.5f);
+  // Outside the hypotenuse x + y = 1, and beyond tMax: misses.
+  const std::vector<GpuHit> misses = traceClosestOnHost(
+      bvh, {Ray{Vec3(0.6f, 0.6f, 2.0f), 0.0f, Vec3(0, 0, -1)}, Ray{Vec3(0.2f, 0.2f, 2.0f), 0.0f, Vec3(0, 0, -1), 1.5f}});
+  EXPECT_EQ(misses[0].triangle, GpuHit::kNoHit);
+  EXPECT_EQ(misses[1].triangle, GpuHit::kNoHit);
+}
+
+TEST(GpuBvh, EmptyInputBuildsARootThatEveryRayMisses) {
+  const GpuBvh bvh = build({});
+  ASSERT_EQ(bvh.nodes.size(), 1u);
+  EXPECT_EQ(traceClosestOnHost(bvh, {Ray{Vec3(0.0f), 0.0f, Vec3(0, 0, 1)}})[0].triangle, GpuHit::kNoHit);
+  EXPECT_EQ(traceAnyOnHost(bvh, {Ray{Vec3(0.0f), 0.0f, Vec3(0, 0, 1)}})[0], 0);
+}
+
+TEST(GpuBvh, EveryTriangleSitsInExactlyOneLeafInsideItsParentsBox) {
+  const Scene scene = makeTriangleSoupScene(5000, 3);
+  const TriangleSoup soup = flattenScene(scene);
+  const GpuBvh bvh = build(soup.vertices);
+  EXPECT_EQ(bvh.stats.triangles, 5000u);
+  EXPECT_EQ(bvh.stats.nodes + 1, bvh.stats.leaves);  // a full binary tree
+  EXPECT_LE(bvh.stats.maxDepth, kMaxBvhDepth);
+  std::vector<int> seen(bvh.triangles.size(), 0);
+  for (const GpuBvhNode& node : bvh.nodes) {
+    const float* xy[2] = {&node.xy0.x, &node.xy1.x};
+    const float z[2][2] = {{node.z01.x, node.z01.y}, {node.z01.z, node.z01.w}};
+    const std::int32_t links[2] = {std::bit_cast<std::int32_t>(node.children.x), std::bit_cast<std::int32_t>(node.children.y)};
+    const std::int32_t counts[2] = {std::bit_cast<std::int32_t>(node.children.z), std::bit_cast<std::int32_t>(node.children.w)};
+    for (int c = 0; c < 2; ++c) {
+      if (links[c] >= 0) {
+        EXPECT_EQ(counts[c], 0);
+        continue;
+      }
+      const std::int32_t first = ~links[c];
+      for (std::int32_t i = first; i < first + counts[c]; ++i) {
+        ++seen[std::size_t(i)];
+        const GpuTriangle& t = bvh.triangles[std::size_t(i)];
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(t.v1.w), i == first + counts[c] - 1 ? 1u : 0u) << "leaf end flag";
+        for (const Float4* v : {&t.v0, &t.v1, &t.v2}) {
+          EXPECT_TRUE(v->x >= xy[c][0] && v->x <= xy[c][1] && v->y >= xy[c][2] && v->y <= xy[c][3] &&
+                      v->z >= z[c][0] && v->z <= z[c][1]);
+        }
+      }
+    }
+  }
+  for (int s : seen) ASSERT_EQ(s, 1);
+  // Device bytes: 48 per triangle plus 64 per node.
+  EXPECT_EQ(bvh.stats.deviceBytes(), bvh.nodes.size() * 64 + bvh.triangles.size() * 48);
+}
+
+TEST(GpuBvh, RaysThroughASharedEdgeOrVertexAlwaysHit) {
+  // A fan of 8 triangles around the origin in the plane z = 0: every ray
+  // straight down through a point of a shared edge (or the shared vertex)
+  // must hit one of them, at t = 1 exactly.
+  std::vector<Vec3> vertices;
+  constexpr int kFan = 8;
+  for (int k = 0; k < kFan; ++k) {
+    const float a0 = 6.2831853f * float(k) / kFan, a1 = 6.2831853f * float(k + 1) / kFan;
+    vertices.insert(vertices.end(), {Vec3(0.0f), Vec3(std::cos(a0), std::sin(a0), 0.0f), Vec3(std::cos(a1), std::sin(a1), 0.0f)});
+  }
+  const GpuBvh bvh = build(vertices);
+  std::vector<Ray> rays;
+  for (int k = 0; k < kFan; ++k) {
+    for (int s = 0; s <= 16; ++s) {
+      const Vec3 onEdge = (float(s) / 17.0f) * vertices[std::size_t(3 * k + 1)];
+      rays.push_back({onEdge + Vec3(0.0f, 0.0f, 1.0f), 0.0f, Vec3(0.0f, 0.0f, -1.0f)});
+      rays.push_back({onEdge + Vec3(0.3f, -0.2f, 1.0f), 0.0f, Vec3(-0.3f, 0.2f, -1.0f)});  // oblique, same point
+    }
+  }
+  const std::vector<GpuHit> hits = traceClosestOnHost(bvh, rays);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_NE(hits[i].triangle, GpuHit::kNoHit) << "ray " << i << " fell through a shared edge";
+    EXPECT_NEAR(hits[i].t, 1.0f, 1e-6f);
+  }
+}
+
+/// Primary, shadow, diffuse and hard rays on `scene`, GPU layout against Embree.
+void expectAgreesWithEmbree(const Scene& scene, int imageSize, std::size_t hardCount) {
+  const TriangleSoup soup = flattenScene(scene);
+  ASSERT_EQ(soup.size(), scene.uniqueTriangleCount());
+  const GpuBvh bvh = build(soup.vertices);
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  ASSERT_TRUE(embree.ok()) << embree.error().message;
+
+  const std::vector<Ray> primary = primaryRays(scene.camera, imageSize, imageSize);
+  const std::vector<ReferenceHit> primaryHits = embreeClosest(*embree.value(), soup, primary);
+  const HitComparison p = compareClosestHits(primaryHits, traceClosestOnHost(bvh, primary));
+  EXPECT_TRUE(p.acceptable()) << "primary: " << p.summary();
+
+  const std::vector<Ray> diffuse = diffuseRays(soup, primary, primaryHits, 5);
+  const HitComparison d = compareClosestHits(embreeClosest(*embree.value(), soup, diffuse), traceClosestOnHost(bvh, diffuse));
+  EXPECT_TRUE(d.acceptable()) << "diffuse: " << d.summary();
+
+  const std::vector<Ray> shadow = shadowRays(soup, primary, primaryHits, scene.bounds(), 6);
+  const HitComparison s = compareOcclusion(embreeOccluded(*embree.value(), shadow), traceAnyOnHost(bvh, shadow));
+  EXPECT_TRUE(s.acceptable()) << "shadow: " << s.summary();
+  // Any-hit and closest-hit must agree on whether something is there.
+  const std::vector<GpuHit> shadowClosest = traceClosestOnHost(bvh, shadow);
+  const std::vector<std::uint8_t> shadowAny = traceAnyOnHost(bvh, shadow);
+  for (std::size_t i = 0; i < shadow.size(); ++i)
+    ASSERT_EQ(shadowAny[i] != 0, shadowClosest[i].triangle != GpuHit::kNoHit) << "shadow ray " << i;
+
+  // Rays leaving a surface: the renderer's secondary rays; strict.
+  const std::vector<Ray> leaving = hardRays(soup, HardRayKind::StartOnSurface, hardCount, 9);
+  const HitComparison l = compareClosestHits(embreeClosest(*embree.value(), soup, leaving), traceClosestOnHost(bvh, leaving));
+  EXPECT_TRUE(l.acceptable()) << "rays leaving a surface: " << l.summary();
+
+  // Grazing rays: the crossing is defined to about 1e-5 relative, so a few
+  // rays in 10^4 may differ by more than the tie tolerance between two tests.
+  const std::vector<Ray> grazing = hardRays(soup, HardRayKind::Grazing, hardCount, 9);
+  const HitComparison g = compareClosestHits(embreeClosest(*embree.value(), soup, grazing), traceClosestOnHost(bvh, grazing));
+  std::printf("  grazing rays: %s\n", g.summary().c_str());
+  EXPECT_GE(g.sameFraction() + double(g.ties) / double(g.rays), 0.998) << "grazing: " << g.summary();
+
+  // At edges and vertices Embree's default triangle test is not watertight
+  // and the two tests part ways: reported, and held to the closed-form rule
+  // in ClosedMeshIsWatertight below instead.
+  const std::vector<Ray> atEdges = hardRays(soup, HardRayKind::AtEdgeOrVertex, hardCount, 9);
+  const HitComparison e = compareClosestHits(embreeClosest(*embree.value(), soup, atEdges), traceClosestOnHost(bvh, atEdges));
+  std::printf("  rays at edges and vertices: %s\n", e.summary().c_str());
+  const std::vector<Ray> along = hardRays(soup, HardRayKind::AlongEdge, hardCount, 9);
+  const HitComparison a = compareOcclusion(embreeOccluded(*embree.value(), along), traceAnyOnHost(bvh, along));
+  std::printf("  along-edge rays, any hit: %s\n", a.summary().c_str());
+}
+
+TEST(GpuBvh, ClosedMeshIsWatertight) {
+  // The bumpy sphere is star-shaped about its centre: a ray from outside
+  // straight towards the centre crosses the surface exactly once. Aimed
+  // through a point of an edge (and, every fourth ray, through a vertex) it
+  // crosses there, between triangles, where a test that is not watertight
+  // can slip through. (Rays from random origins at edges may merely touch a
+  // silhouette edge; those are legitimately missed, so they are not used here.)
+  const Scene scene = makeBumpySphereScene(100000);
+  const TriangleSoup soup = flattenScene(scene);
+  const GpuBvh bvh = build(soup.vertices);
+  Pcg32 rng(12, 3);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 20000; ++i) {
+    const std::size_t t = rng.nextU32() % soup.size();
+    const Vec3 a = soup.vertices[3 * t + rng.nextU32() % 3];
+    const Vec3 b = soup.vertices[3 * t + (rng.nextU32() % 3)];
+    const Vec3 p = i % 4 == 0 ? a : a + rng.nextFloat() * (b - a);
+    rays.push_back({3.0f * p, 0.0f, -p, kInfinity});  // crosses near t = 2: (3p - 2p) = p
+  }
+  const std::vector<std::uint8_t> occluded = traceAnyOnHost(bvh, rays);
+  const std::vector<GpuHit> hits = traceClosestOnHost(bvh, rays);
+  std::size_t leaks = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    leaks += (occluded[i] == 0) + (hits[i].triangle == GpuHit::kNoHit);
+    if (hits[i].triangle != GpuHit::kNoHit) {
+      EXPECT_NEAR(hits[i].t, 2.0f, 2e-3f) << "ray " << i;
+    }
+  }
+  EXPECT_EQ(leaks, 0u);
+}
+
+TEST(GpuBvhVsEmbree, RandomTriangleSoup) { expectAgreesWithEmbree(makeTriangleSoupScene(100000, 1), 256, 20000); }
+
+TEST(GpuBvhVsEmbree, ClosedMeshOf100kTriangles) { expectAgreesWithEmbree(makeBumpySphereScene(100000), 256, 20000); }
+
+TEST(GpuBvhVsEmbree, CornellBox) {
+  Diagnostics diagnostics;
+  // The environment may name the checkout, for binaries built elsewhere (tools/gpu_validate.sh --prebuilt).
+  const char* root = std::getenv("PENUMBRA_SOURCE_DIR");
+  Result<Scene> scene = loadScene(std::string(root ? root : PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", diagnostics);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  expectAgreesWithEmbree(scene.value(), 256, 20000);
+}
+
+}  // namespace
+}  // namespace penumbra::cuda

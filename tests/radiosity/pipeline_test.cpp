@@ -1,0 +1,160 @@
+// The whole solve on the Cornell box: power balance, the CSV contracts, and
+// the memory guard with its on-demand fallback.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "engine/scene_loader.h"
+#include "radiosity/pipeline.h"
+
+namespace penumbra {
+namespace {
+
+Scene cornellBox() {
+  Diagnostics diagnostics;
+  Result<Scene> scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", diagnostics);
+  EXPECT_TRUE(scene.ok()) << scene.error().message;
+  return std::move(scene.value());
+}
+
+/// The Cornell box with its open front (z = 0) closed by a black, non-emitting
+/// window facing inwards: what reaches the window is what escapes.
+Scene cornellBoxWithWindow() {
+  Scene scene = cornellBox();
+  const MaterialId black = scene.addMaterial("window", Material{});
+  scene.polygons.push_back({{{0, 0, 0}, {556, 0, 0}, {556, 548.8f, 0}, {0, 548.8f, 0}}, black, "window"});
+  return scene;
+}
+
+RadiosityOptions coarse(const std::string& method, const std::string& solver) {
+  RadiosityOptions o;
+  o.settings.maxElementArea = 10000;
+  o.settings.formFactors = method;
+  o.settings.solver = solver;
+  o.settings.tolerance = 1e-9;
+  o.settings.maxIterations = 10000;
+  o.keepMatrix = true;
+  return o;
+}
+
+double sum(const DVec3& v) { return v.x + v.y + v.z; }
+
+TEST(Pipeline, CornellBoxEnergyBalance) {
+  const Scene scene = cornellBox();
+  Diagnostics diagnostics;
+  Result<RadiosityResult> r = solveRadiosity(scene, coarse("analytic", "gauss-seidel"), diagnostics);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(r->solution.converged);
+  const EnergyBalance e = energyBalance(r->system, *r->formFactors, r->solution.radiosity);
+  const double emitted = sum(e.emitted);
+  // The light: 130 x 105 with E = pi * (17 + 12 + 4).
+  EXPECT_NEAR(emitted, 130.0 * 105.0 * kPi * 33.0, 1e-6 * emitted);
+  const double imbalance = std::abs(emitted - sum(e.absorbed) - sum(e.escaped)) / emitted;
+  std::printf("  emitted %.6g absorbed %.6g escaped %.6g, imbalance %.2e, reciprocity error %.2e\n", emitted,
+              sum(e.absorbed), sum(e.escaped), imbalance, r->checks->reciprocityError);
+  // emitted - absorbed - escaped = sum A B - sum A F B: zero up to the residual
+  // and to F's reciprocity (analytic: quadrature error).
+  EXPECT_LT(imbalance, 1e-3);
+  EXPECT_GT(sum(e.escaped), 0.05 * emitted);  // the open front lets a good share out
+  EXPECT_EQ(r->checks->negative + r->checks->notFinite, 0u);
+  EXPECT_LE(r->checks->maxRowSum, 1.0 + 1e-3);
+}
+
+TEST(Pipeline, CornellBoxEscapeThroughTheFront) {
+  Diagnostics diagnostics;
+  const Scene open = cornellBox();
+  const Scene closed = cornellBoxWithWindow();
+  Result<RadiosityResult> a = solveRadiosity(open, coarse("analytic", "jacobi"), diagnostics);
+  Result<RadiosityResult> b = solveRadiosity(closed, coarse("analytic", "jacobi"), diagnostics);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const EnergyBalance open_ = energyBalance(a->system, *a->formFactors, a->solution.radiosity);
+  const EnergyBalance closed_ = energyBalance(b->system, *b->formFactors, b->solution.radiosity);
+  // The window absorbs all it receives, so its absorbed power is the power through the front.
+  const Patch& window = b->mesh.patches.back();
+  DVec3 throughFront(0.0);
+  const FormFactorMatrix& f = *b->formFactors;
+  for (std::size_t i = 0; i < b->mesh.size(); ++i)
+    for (std::uint32_t j = window.firstElement; j < window.firstElement + window.elementCount; ++j)
+      throughFront += b->system.area[i] * b->solution.radiosity[i] * double(f(i, j));
+  const double emitted = sum(closed_.emitted);
+  std::printf("  through the front %.6g, escaped in the open box %.6g, left over when closed %.3g\n",
+              sum(throughFront), sum(open_.escaped), sum(closed_.escaped));
+  // Emitted = absorbed by the walls + through the front (what the window
+  // absorbs) + what the ceiling sends onto the back of the light, which hangs
+  // 0.1 below it: one-sided patches have no back to receive it.
+  const double backOfLight = sum(closed_.escaped);
+  const double walls = sum(closed_.absorbed) - sum(throughFront);  // the window absorbs all it receives
+  EXPECT_NEAR(walls + sum(throughFront) + backOfLight, emitted, 1e-6 * emitted);
+  EXPECT_GT(sum(throughFront), 0.25 * emitted);
+  EXPECT_GT(backOfLight, 0.0);
+  EXPECT_LT(backOfLight, 0.02 * emitted);
+  // The window adds a black receiver and changes no other radiosity, so what
+  // the open box loses is what the window catches plus the light's back.
+  EXPECT_NEAR(sum(open_.escaped), sum(throughFront) + backOfLight, 1e-6 * emitted);
+}
+
+TEST(Pipeline, CsvHeadersFollowTheContract) {
+  const Scene scene = cornellBox();
+  Diagnostics diagnostics;
+  RadiosityOptions o = coarse("hemicube", "southwell");
+  o.settings.hemicubeResolution = 32;
+  o.settings.tolerance = 1e-3;
+  Result<RadiosityResult> r = solveRadiosity(scene, o, diagnostics);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const std::string patches = patchesCsv(r->mesh, r->system, r->solution.radiosity);
+  EXPECT_EQ(patches.substr(0, patches.find('\n')),
+            "id,area,cx,cy,cz,nx,ny,nz,rho_r,rho_g,rho_b,e_r,e_g,e_b,b_r,b_g,b_b,patch");
+  EXPECT_EQ(std::count(patches.begin(), patches.end(), '\n'), std::ptrdiff_t(r->mesh.size() + 1));
+  EXPECT_EQ(patches.find("\n0,"), patches.find('\n'));  // ids from 0
+  const std::string matrix = matrixCsv(*r->formFactors);
+  EXPECT_EQ(matrix.substr(0, 6), "i,j,f\n");
+  const std::string report = reportCsv(r->solution);
+  EXPECT_EQ(report.substr(0, report.find('\n')), "iteration,residual,unshot,seconds");
+  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), std::ptrdiff_t(r->solution.reports.size() + 1));
+  // The light's elements: E = pi * L_e = pi * (17, 12, 4).
+  std::istringstream rows(patches);
+  std::string line;
+  std::getline(rows, line);
+  bool sawLight = false;
+  while (std::getline(rows, line)) {
+    double values[18];
+    char comma;
+    std::istringstream fields(line);
+    for (int k = 0; k < 18; ++k) fields >> values[k] >> comma;
+    if (values[11] > 0) {
+      sawLight = true;
+      EXPECT_NEAR(values[11], kPi * 17, 1e-4);
+      EXPECT_NEAR(values[13], kPi * 4, 1e-4);
+      EXPECT_GE(values[14], values[11]);  // B >= E
+    }
+  }
+  EXPECT_TRUE(sawLight);
+}
+
+TEST(Pipeline, DenseMatrixTooLargeIsRefusedOrSolvedOnDemand) {
+  const Scene scene = cornellBox();
+  Diagnostics diagnostics;
+  RadiosityOptions o = coarse("hemicube", "jacobi");
+  o.settings.hemicubeResolution = 32;
+  o.settings.tolerance = 1e-3;
+  o.keepMatrix = false;
+  o.availableBytes = 1000.0;
+  Result<RadiosityResult> refused = solveRadiosity(scene, o, diagnostics);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("southwell"), std::string::npos) << refused.error().message;
+  o.settings.solver = "southwell";
+  Result<RadiosityResult> onDemand = solveRadiosity(scene, o, diagnostics);
+  ASSERT_TRUE(onDemand.ok()) << onDemand.error().message;
+  EXPECT_TRUE(onDemand->solution.converged);
+  EXPECT_TRUE(onDemand->solution.residualIsBound);
+  EXPECT_FALSE(onDemand->formFactors.has_value());
+  // The rows it computed were checked as they came.
+  EXPECT_GT(onDemand->stats.number("form_factors.rows_computed"), 0.0);
+  EXPECT_EQ(onDemand->stats.number("form_factors.negative", -1.0), 0.0);
+  EXPECT_EQ(onDemand->stats.number("form_factors.not_finite", -1.0), 0.0);
+  EXPECT_LE(onDemand->stats.number("form_factors.max_row_sum", 2.0), 1.0 + 1e-6);
+}
+
+}  // namespace
+}  // namespace penumbra

@@ -1,0 +1,145 @@
+// The path tracer against closed forms: the white furnace L_e / (1 - rho),
+// the 1/sqrt(spp) fall of its error, and (with the dielectric code and
+// EmbreeScene queries alone) the paraxial focus of a glass ball lens.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "raytrace/dielectric.h"
+#include "raytrace/embree_scene.h"
+#include "raytrace/renderer.h"
+#include "raytrace/test_scenes.h"
+
+namespace penumbra::test {
+namespace {
+
+/// The cube [-1, 1]^3 seen from inside: six quads facing inwards, each of
+/// reflectance rho and emitted radiance le.
+Scene furnace(float rho, float le, int spp, int size) {
+  Scene scene;
+  Material m;
+  m.diffuse = Rgb(rho);
+  m.emission = Rgb(le);
+  const MaterialId id = scene.addMaterial("furnace", m);
+  for (int axis = 0; axis < 3; ++axis)
+    for (const float sign : {-1.0f, 1.0f}) {
+      Vec3 c(0.0f);
+      c[axis] = sign;
+      const Vec3 n = -c;  // inwards
+      Vec3 u(0.0f);
+      u[(axis + 1) % 3] = 1.0f;
+      const Vec3 v = glm::cross(n, u);  // u x v = n: counter-clockwise seen from inside
+      addPolygon(scene, {c - u - v, c + u - v, c + u + v, c - u + v}, id);
+    }
+  scene.camera = lookingAt(Vec3(0.1f, 0.2f, 0.3f), Vec3(0.5f, -0.3f, -1.0f), Vec3(0, 1, 0), 100.0f, size, size);
+  scene.render.integrator = "path";
+  scene.render.spp = spp;
+  scene.render.maxDepth = 100000;  // Russian roulette ends the paths
+  scene.render.filter = FilterKind::Box;
+  scene.render.filterRadius = 0.5f;
+  return scene;
+}
+
+Image renderOrDie(const Scene& scene) {
+  RenderOptions o;
+  o.settings = scene.render;
+  o.showProgress = false;
+  o.threads = 2;
+  Result<RenderOutput> out = render(scene, o);
+  EXPECT_TRUE(out.ok()) << (out.ok() ? "" : out.error().message);
+  return out.ok() ? out.value().image : Image();
+}
+
+struct PixelStats {
+  double mean, stdDev, rmse;
+};
+
+PixelStats pixelStats(const Image& image, double exact) {
+  double sum = 0.0, sum2 = 0.0, err2 = 0.0;
+  const int n = image.width * image.height;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const double l = image.at(x, y).y;
+      sum += l;
+      sum2 += l * l;
+      err2 += (l - exact) * (l - exact);
+    }
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean)), std::sqrt(err2 / n)};
+}
+
+TEST(Path, WhiteFurnaceConvergesToEmissionOverOneMinusRho) {
+  const float le = 1.0f;
+  for (const float rho : {0.0f, 0.5f, 0.9f, 0.99f}) {
+    // Russian roulette makes the path length geometric: the variance grows with rho.
+    const Image image = renderOrDie(furnace(rho, le, rho > 0.95f ? 64 : rho > 0.6f ? 32 : 16, 16));
+    const double exact = le / (1.0 - rho);
+    const PixelStats s = pixelStats(image, exact);
+    if (rho == 0.0f) {
+      EXPECT_NEAR(s.mean, exact, 1e-6) << "only the first hit emits";
+      EXPECT_NEAR(s.stdDev, 0.0, 1e-6);
+      continue;
+    }
+    // The image mean of 16 x 16 independent pixels: 4 standard errors.
+    const double tolerance = 4.0 * s.stdDev / std::sqrt(double(image.width * image.height));
+    EXPECT_LT(tolerance, 0.05 * exact) << "rho " << rho << ": the test must be able to fail";
+    EXPECT_NEAR(s.mean, exact, tolerance) << "rho " << rho;
+  }
+}
+
+TEST(Path, ErrorFallsAsOneOverSquareRootOfSpp) {
+  // Least-squares slope of log RMSE against log spp; exact radiance 2 L_e.
+  std::vector<double> xs, ys;
+  for (const int spp : {1, 4, 16, 64}) {
+    const PixelStats s = pixelStats(renderOrDie(furnace(0.5f, 1.0f, spp, 32)), 2.0);
+    xs.push_back(std::log(double(spp)));
+    ys.push_back(std::log(s.rmse));
+  }
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) mx += xs[i] / double(xs.size()), my += ys[i] / double(xs.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) sxy += (xs[i] - mx) * (ys[i] - my), sxx += (xs[i] - mx) * (xs[i] - mx);
+  EXPECT_NEAR(sxy / sxx, -0.5, 0.08);
+}
+
+/// Where a ray parallel to the axis at height h crosses the axis after the ball, as z from its centre.
+float axisCrossing(const EmbreeScene& embree, float h, float ior) {
+  Ray ray{Vec3(0.0f, h, 5.0f), 0.0f, Vec3(0, 0, -1), kInfinity};
+  for (int crossing = 0; crossing < 2; ++crossing) {
+    RayHit hit;
+    if (!embree.intersect(ray, hit)) return kInfinity;
+    const SurfaceHit s = embree.surface(ray, hit);
+    const Vec3 n = s.frontFace ? s.ns : -s.ns;
+    Vec3 t;
+    const bool refracted = s.frontFace ? refractDirection(ray.direction, n, 1.0f, ior, t)
+                                       : refractDirection(ray.direction, n, ior, 1.0f, t);
+    if (!refracted) return kInfinity;
+    ray = Ray{offsetRayOrigin(s.p, s.pError, s.ng, t), 0.0f, glm::normalize(t), kInfinity};
+  }
+  return ray.origin.z - ray.origin.y / ray.direction.y * ray.direction.z;
+}
+
+TEST(Path, GlassBallLensFocusesAtItsParaxialFocalDistance) {
+  // f = n R / (2 (n - 1)) from the centre: 1.5 R for n = 1.5. Spherical
+  // aberration pulls marginal rays closer as h^2; extrapolate to h = 0.
+  Scene scene;
+  Material glass;
+  glass.transmission = Rgb(1.0f);
+  glass.ior = 1.5f;
+  const float radius = 2.0f, n = 1.5f;
+  addShape(scene, Sphere{Vec3(0.0f), radius}, scene.addMaterial("glass", glass));
+  Result<std::unique_ptr<EmbreeScene>> built = EmbreeScene::build(scene);
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  const EmbreeScene& embree = *built.value();
+  const float expected = n * radius / (2.0f * (n - 1.0f));
+  const float h1 = 0.05f * radius, h2 = 0.1f * radius;
+  const float f1 = -axisCrossing(embree, h1, n), f2 = -axisCrossing(embree, h2, n);
+  EXPECT_LT(f2, f1) << "marginal rays focus closer";
+  const float paraxial = f1 - (f2 - f1) / (h2 * h2 - h1 * h1) * h1 * h1;
+  EXPECT_NEAR(paraxial, expected, 1e-3f * expected);
+  EXPECT_NEAR(-axisCrossing(embree, 0.01f * radius, n), expected, 2e-3f * expected);
+}
+
+}  // namespace
+}  // namespace penumbra::test

@@ -1,0 +1,217 @@
+// One run on the device machine: validates the GPU traversal against Embree
+// ray by ray and the device Jacobi against a double CPU Jacobi, times both
+// against their baselines (Embree on this host's CPU; the card's copy
+// bandwidth and cuBLAS SGEMM), and prints one table. Exit status 1 when any
+// validation fails, 2 when there is no device. tools/gpu_validate.sh runs it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "cuda/bvh_build.h"
+#include "cuda/device.h"
+#include "cuda/hit_compare.h"
+#include "cuda/jacobi.h"
+#include "cuda/jacobi_reference.h"
+#include "cuda/ray_sets.h"
+#include "cuda/test_scenes.h"
+#include "cuda/traverse.h"
+#include "device_baselines.h"
+#include "engine/diagnostics.h"
+#include "engine/scene_loader.h"
+#include "raytrace/embree_scene.h"
+
+namespace penumbra::cuda {
+namespace {
+
+bool allPassed = true;
+std::vector<std::string> table;
+
+template <class... Args>
+void row(const char* format, Args... args) {
+  char text[512];
+  std::snprintf(text, sizeof(text), format, args...);
+  table.emplace_back(text);
+  std::printf("%s\n", text);
+  std::fflush(stdout);
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+struct EmbreeRun {
+  std::vector<ReferenceHit> hits;
+  std::vector<std::uint8_t> occluded;
+  double mraysPerSecond = 0.0;
+};
+
+/// Embree on every core of this host, single-ray queries, best of three passes.
+EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query) {
+  EmbreeRun run;
+  if (query == TraceQuery::Closest) run.hits.resize(rays.size());
+  else run.occluded.resize(rays.size());
+  double best = 1e30;
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto start = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (query == TraceQuery::Closest) {
+          RayHit h;
+          run.hits[i] = embree.intersect(rays[i], h) ? ReferenceHit{h.t, soup.fromEmbree(h.geomId, h.primId, h.instId)}
+                                                     : ReferenceHit{kInfinity, kNoReferenceHit};
+        } else {
+          run.occluded[i] = embree.occluded(rays[i]) ? 1 : 0;
+        }
+      }
+    });
+    best = std::min(best, seconds(start));
+  }
+  run.mraysPerSecond = double(rays.size()) / best * 1e-6;
+  return run;
+}
+
+void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const EmbreeScene& embree,
+              const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query, bool timeIt) {
+  const EmbreeRun reference = traceEmbree(embree, soup, rays, query);
+  HitComparison c;
+  if (query == TraceQuery::Closest) {
+    const Result<std::vector<GpuHit>> gpu = traceClosest(bvh, rays);
+    if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
+    c = compareClosestHits(reference.hits, gpu.value());
+  } else {
+    const Result<std::vector<std::uint8_t>> gpu = traceAny(bvh, rays);
+    if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
+    c = compareOcclusion(reference.occluded, gpu.value());
+  }
+  // Edge, vertex and grazing rays are reported, not judged: Embree's default
+  // triangle test is not watertight (see tests/cuda/bvh_build_test.cpp).
+  const std::string k(kind);
+  const bool strict = k == "primary" || k == "shadow" || k == "diffuse" || k == "start-surface";
+  const bool ok = c.acceptable();
+  if (strict) allPassed = allPassed && ok;
+  double persistent = 0.0, simple = 0.0;
+  if (timeIt) {
+    TraceBenchOptions options;
+    const Result<TraceTiming> p = timeTrace(bvh, rays, query, options);
+    options.scheduling = TraceScheduling::OneRayPerThread;
+    const Result<TraceTiming> s = timeTrace(bvh, rays, query, options);
+    if (p) persistent = p->mraysPerSecond();
+    if (s) simple = s->mraysPerSecond();
+  }
+  const double bestGpu = std::max(persistent, simple);
+  row("%-12s %-14s %9zu %9.5f %7zu %6zu %6zu %4s | %9.1f %9.1f %8.1f %7.1fx", sceneName, kind, rays.size(),
+      100.0 * c.sameFraction(), c.ties, c.mismatches, c.referenceFarther, ok ? "ok" : (strict ? "FAIL" : "info"), persistent, simple,
+      reference.mraysPerSecond, reference.mraysPerSecond > 0 ? bestGpu / reference.mraysPerSecond : 0.0);
+}
+
+void traversalScene(const char* name, const Scene& scene, int width, int height) {
+  const TriangleSoup soup = flattenScene(scene);
+  const Result<GpuBvh> built = buildGpuBvh(soup.vertices);
+  if (!built) { std::printf("error: %s\n", built.error().message.c_str()); allPassed = false; return; }
+  const GpuBvh& bvh = built.value();
+  const auto embreeStart = std::chrono::steady_clock::now();
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  const double embreeSeconds = seconds(embreeStart);
+  if (!embree) { std::printf("error: %s\n", embree.error().message.c_str()); allPassed = false; return; }
+  row("%-12s BVH: %zu triangles, build %.1f ms (Embree %.1f ms), %zu nodes, %zu leaves, depth %d, SAH %.1f, %.1f device bytes/triangle",
+      name, bvh.stats.triangles, bvh.stats.buildSeconds * 1e3, embreeSeconds * 1e3, bvh.stats.nodes, bvh.stats.leaves,
+      bvh.stats.maxDepth, bvh.stats.sahCost, bvh.stats.bytesPerTriangle());
+
+  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
+  const EmbreeRun primaryReference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
+  traceRow(name, "primary", bvh, *embree.value(), soup, primary, TraceQuery::Closest, true);
+  traceRow(name, "shadow", bvh, *embree.value(), soup,
+           shadowRays(soup, primary, primaryReference.hits, scene.bounds(), 2), TraceQuery::Any, true);
+  traceRow(name, "diffuse", bvh, *embree.value(), soup, diffuseRays(soup, primary, primaryReference.hits, 3),
+           TraceQuery::Closest, true);
+  const std::pair<HardRayKind, const char*> hard[] = {{HardRayKind::StartOnSurface, "start-surface"},
+                                                      {HardRayKind::Grazing, "grazing"},
+                                                      {HardRayKind::AtEdgeOrVertex, "edge/vertex"}};
+  for (const auto& [kind, label] : hard)
+    traceRow(name, label, bvh, *embree.value(), soup, hardRays(soup, kind, 200000, 4), TraceQuery::Closest, false);
+  traceRow(name, "along-edge", bvh, *embree.value(), soup, hardRays(soup, HardRayKind::AlongEdge, 200000, 4),
+           TraceQuery::Any, false);
+}
+
+void jacobiSize(std::size_t n, double copyGbs, bool fullValidation) {
+  const auto start = std::chrono::steady_clock::now();
+  const RandomSystem system = makeRandomSystem(n, 1000 + n);
+  // Full solve for the small systems; a fixed number of iterations for the large ones.
+  const int iterations = fullValidation ? 500 : 6;
+  const double tolerance = fullValidation ? 1e-6 : 0.0;
+  const ReferenceSolution reference = solveJacobiReference(system, tolerance, iterations);
+  std::string error;
+  const double sgemm = measureSgemmMs(n, error);
+  for (MatrixPrecision p : {MatrixPrecision::Float, MatrixPrecision::Half, MatrixPrecision::BFloat16}) {
+    JacobiOptions check;
+    check.tolerance = tolerance;
+    check.maxIterations = iterations;
+    check.residualEvery = 1;
+    check.precision = p;
+    const Result<JacobiResult> solved = solveJacobiOnDevice(system.f.data(), n, system.rho.data(), system.emission.data(), check);
+    if (!solved) { std::printf("error: %s\n", solved.error().message.c_str()); allPassed = false; return; }
+    const double relError = relativeL2(solved->radiosity, reference.radiosity);
+    // Timing: 40 iterations back to back, residual only at the first and the last.
+    JacobiOptions timed;
+    timed.tolerance = 0.0;
+    timed.maxIterations = 40;
+    timed.residualEvery = 1000;
+    timed.precision = p;
+    const Result<JacobiResult> t = solveJacobiOnDevice(system.f.data(), n, system.rho.data(), system.emission.data(), timed);
+    if (!t) { std::printf("error: %s\n", t.error().message.c_str()); allPassed = false; return; }
+    // Bytes: F once, plus B read (3 floats per column) and E, rho, B written per row.
+    const double bytes = t->matrixBytes + 3.0 * 4.0 * double(n) * 4.0;
+    const double gbs = bytes / (t->msPerIteration * 1e6);
+    const bool ok = p != MatrixPrecision::Float || relError < 1e-5;
+    allPassed = allPassed && ok;
+    row("jacobi n=%-6zu %-5s it=%3d  %8.3f ms/it %8.1f GB/s %5.2f of copy | SGEMM %8.3f ms %5.2fx | rel L2 %.2e %s",
+        n, matrixPrecisionName(p), solved->iterations, t->msPerIteration, gbs, copyGbs > 0 ? gbs / copyGbs : 0.0,
+        sgemm, sgemm > 0 ? sgemm / t->msPerIteration : 0.0, relError, ok ? "ok" : "FAIL");
+  }
+  std::printf("  (n=%zu took %.1f s)\n", n, seconds(start));
+}
+
+int run() {
+  const auto start = std::chrono::steady_clock::now();
+  if (deviceCount() == 0) {
+    std::printf("no CUDA device: %s\n", deviceDescription(0).c_str());
+    return 2;
+  }
+  row("device: %s", deviceDescription(0).c_str());
+  table.push_back("scene        rays               count    ident%    ties   mism refFar      | GPU-pers Mr/s GPU-1/thr Embree(CPU)  GPU/Embree");
+  std::printf("%s\n", table.back().c_str());
+
+  Diagnostics diagnostics;
+  const char* root = std::getenv("PENUMBRA_SOURCE_DIR");  // for binaries built elsewhere
+  Result<Scene> cornell = loadScene(std::string(root ? root : PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", diagnostics);
+  if (!cornell) { std::printf("error: %s\n", cornell.error().message.c_str()); return 1; }
+  traversalScene("cornell", cornell.value(), 1920, 1080);
+  traversalScene("sphere-100k", makeBumpySphereScene(100000), 1920, 1080);
+  traversalScene("sphere-1M", makeBumpySphereScene(1000000), 1920, 1080);
+  traversalScene("soup-1M", makeTriangleSoupScene(1000000, 5), 1920, 1080);
+  std::printf("  (traversal took %.1f s)\n", seconds(start));
+
+  std::string error;
+  const double copy = measureCopyBandwidth(std::size_t(2) << 30, error);
+  row("device copy bandwidth (D2D, 2 GiB, read+write): %.1f GB/s %s", copy, error.c_str());
+  jacobiSize(1024, copy, true);
+  jacobiSize(4096, copy, true);
+  jacobiSize(8192, copy, false);
+  jacobiSize(16384, copy, false);
+  jacobiSize(32768, copy, false);
+
+  std::printf("\n==== summary (%.1f s) ====\n", seconds(start));
+  for (const std::string& line : table) std::printf("%s\n", line.c_str());
+  std::printf("validation: %s\n", allPassed ? "PASSED" : "FAILED");
+  return allPassed ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace penumbra::cuda
+
+int main() { return penumbra::cuda::run(); }
