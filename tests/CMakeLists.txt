@@ -12,7 +12,7 @@ function(penumbra_test_suite folder)
   target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${folder}_tests PRIVATE
     PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PENUMBRA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    PENUMBRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/scenes/models"
     PENUMBRA_CLI="$<TARGET_FILE:penumbra>")
   penumbra_warnings(${folder}_tests)
   gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})

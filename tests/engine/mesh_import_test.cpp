@@ -9,7 +9,7 @@ namespace penumbra {
 namespace {
 
 const std::string kData = PENUMBRA_SOURCE_DIR "/tests/engine/data/";
-const std::string kCornellObj = PENUMBRA_SHARED_DATA_DIR "/cornell_box.obj";
+const std::string kCornellObj = PENUMBRA_MODELS_DIR "/cornell_box.obj";
 const SourceLocation kWhere{"scene.json", 7, 13};
 
 double totalArea(const TriangleMesh& m) {

@@ -293,9 +293,9 @@ TEST(SceneLoader, MeshFileMaterialsMatchSceneMaterialsByName) {
   const std::string json = "{\"format\": \"penumbra/1\", \"camera\": {\"eye\": [278, 273, -800], \"look_at\": [278, "
                            "273, 0]},\n\"materials\": {\"white\": {\"diffuse\": 0.7}, \"red\": {\"diffuse\": [0.6, 0.1, "
                            "0.1]}, \"grey\": {\"diffuse\": 0.3}, \"lamp\": {\"emission\": 5}},\n\"objects\": [\n"
-                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_SHARED_DATA_DIR "/cornell_box.obj\", "
+                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_MODELS_DIR "/cornell_box.obj\", "
                            "\"material\": \"grey\"},\n"
-                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_SHARED_DATA_DIR "/cornell_box.obj\", "
+                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_MODELS_DIR "/cornell_box.obj\", "
                            "\"material\": \"lamp\"}]}";
   Diagnostics d;
   const Scene s = load(json, d);
@@ -317,7 +317,7 @@ TEST(SceneLoader, CornellBoxObjFromSharedData) {
   const std::string json = "{\"format\": \"penumbra/1\", \"camera\": {\"eye\": [278, 273, -800], \"look_at\": [278, "
                            "273, 0]},\n\"materials\": {\"white\": {\"diffuse\": 0.73}, \"red\": {\"diffuse\": 0.5}, "
                            "\"green\": {\"diffuse\": 0.5}, \"light\": {\"emission\": [17, 12, 4]}},\n\"objects\": [\n"
-                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_SHARED_DATA_DIR "/cornell_box.obj\", "
+                           "{\"type\": \"mesh\", \"file\": \"" PENUMBRA_MODELS_DIR "/cornell_box.obj\", "
                            "\"material\": \"white\"}]}";
   Diagnostics d;
   const Scene s = load(json, d);
