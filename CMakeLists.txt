@@ -6,6 +6,8 @@ option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OF
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
+# Off: images are read and written as .pfm only (engine/image_codecs.h says why).
+option(PENUMBRA_OPENIMAGEIO "Read and write EXR, HDR, PNG and JPEG through OpenImageIO" ON)
 set(PENUMBRA_CUDA "AUTO" CACHE STRING "Build the CUDA back end: AUTO (when nvcc is found), ON or OFF")
 set_property(CACHE PENUMBRA_CUDA PROPERTY STRINGS AUTO ON OFF)
 
@@ -24,13 +26,15 @@ include(GNUInstallDirs)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(embree 3 REQUIRED)
-find_package(OpenImageIO REQUIRED)
-# Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's
-# headers are not installed; we use no OpenCV, so drop include paths that do
-# not exist rather than pull in OpenCV for nothing.
-get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-list(FILTER _oiio_includes EXCLUDE REGEX "opencv")
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+if(PENUMBRA_OPENIMAGEIO)
+  find_package(OpenImageIO REQUIRED)
+  # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV's
+  # headers are not installed; we use no OpenCV, so drop include paths that do
+  # not exist rather than pull in OpenCV for nothing.
+  get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+  list(FILTER _oiio_includes EXCLUDE REGEX "opencv")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)

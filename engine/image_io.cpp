@@ -3,50 +3,42 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <bit>
 #include <cctype>
 #include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "engine/atomic_file.h"
 #include "engine/color.h"
+#include "engine/image_codecs.h"
 #include "engine/tonemap.h"
 
 namespace penumbra {
 
 namespace fs = std::filesystem;
+using image_codecs::Bytes;
+using image_codecs::FileFormat;
 
 namespace {
-
-static_assert(sizeof(Rgb) == 3 * sizeof(float), "pixels are handed to OpenImageIO as packed float triples");
-
-enum class FileFormat { Exr, Hdr, Pfm, Png, Jpeg };
 
 struct FormatEntry {
   std::string_view extension;
   FileFormat format;
-  const char* oiioName;  // OpenImageIO's plugin; it encodes to memory, so no file name tells it the format
-  int maxDimension;      // pixels a side that the library takes without failing (or exiting)
+  int maxDimension;  // pixels a side that the library takes without failing (or exiting)
 };
 
-// libjpeg calls exit() past 65500 pixels a side, so that limit is checked
-// here. OpenImageIO 2.4 reads PFM but writes only 8-bit PPM under that
-// name; PFM is encoded here instead (encodePfm).
+// libjpeg calls exit() past 65500 pixels a side, so that limit is checked here.
 constexpr int kNoDimensionLimit = std::numeric_limits<int>::max();
 constexpr FormatEntry kFormats[] = {
-    {".exr", FileFormat::Exr, "openexr", kNoDimensionLimit}, {".hdr", FileFormat::Hdr, "hdr", kNoDimensionLimit},
-    {".pfm", FileFormat::Pfm, "pnm", kNoDimensionLimit},     {".png", FileFormat::Png, "png", kNoDimensionLimit},
-    {".jpg", FileFormat::Jpeg, "jpeg", 65500},               {".jpeg", FileFormat::Jpeg, "jpeg", 65500},
+    {".exr", FileFormat::Exr, kNoDimensionLimit}, {".hdr", FileFormat::Hdr, kNoDimensionLimit},
+    {".pfm", FileFormat::Pfm, kNoDimensionLimit}, {".png", FileFormat::Png, kNoDimensionLimit},
+    {".jpg", FileFormat::Jpeg, 65500},            {".jpeg", FileFormat::Jpeg, 65500},
 };
 
 /// ~2.1 gigapixels (46341 x 46341): past any render, and past what libpng
@@ -83,23 +75,6 @@ std::uint64_t availableMemoryBytes() {
   return std::numeric_limits<std::uint64_t>::max();
 }
 
-/// Checked before any allocation, so an absurd size is a message rather than
-/// a std::bad_alloc or the OOM killer. Returns the reason alone.
-Status checkBufferFits(std::int64_t width, std::int64_t height, int channels, int bytesPerChannel) {
-  if (width <= 0 || height <= 0) return Error{fmt::format("the image is empty ({} x {} pixels)", width, height)};
-  const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
-  if (pixels > kMaxPixels) {
-    return Error{fmt::format("{} x {} pixels is too large (at most {} pixels)", width, height, kMaxPixels)};
-  }
-  const std::uint64_t bytes = pixels * std::uint64_t(channels) * std::uint64_t(bytesPerChannel);
-  const std::uint64_t available = availableMemoryBytes();
-  if (bytes > available) {
-    return Error{fmt::format("{} x {} pixels need {:.1f} MiB, but only {:.1f} MiB of memory are available", width,
-                             height, double(bytes) / (1 << 20), double(available) / (1 << 20))};
-  }
-  return {};
-}
-
 std::size_t countNonFinite(const Image& image) {
   const auto nonFinite = [](const Rgb& c) { return !isFinite(c); };
   return std::size_t(std::count_if(image.pixels.begin(), image.pixels.end(), nonFinite));
@@ -118,59 +93,6 @@ std::vector<unsigned char> encodeForDisplay(const Image& image, float exposure, 
   return bytes;
 }
 
-void addMetadata(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
-  // No DateTime: the same scene, settings and seed give the same bytes.
-  spec.attribute("Software", "penumbra " PENUMBRA_VERSION);
-  spec.attribute("penumbra:version", PENUMBRA_VERSION);
-  spec.attribute("penumbra:spp", metadata.spp);
-  spec.attribute("penumbra:render_seconds", OIIO::TypeDesc::DOUBLE, &metadata.renderSeconds);
-  // OpenEXR has no 64-bit integer attribute; decimal text keeps every seed exact.
-  spec.attribute("penumbra:seed", std::to_string(metadata.seed));
-  if (!metadata.scene.empty()) spec.attribute("penumbra:scene", metadata.scene);
-  if (!metadata.integrator.empty()) spec.attribute("penumbra:integrator", metadata.integrator);
-}
-
-using Bytes = std::vector<unsigned char>;
-
-/// The whole file, encoded in memory. OpenImageIO's plugins do not all
-/// report failed writes (2.4's PNG writer ignores them), so the bytes are
-/// written by writeBytesAtomically, which checks every one.
-Result<Bytes> encodeWithOiio(const FormatEntry& format, OIIO::ImageSpec spec, OIIO::TypeDesc pixelType,
-                             const void* pixels) {
-  Bytes bytes;
-  OIIO::Filesystem::IOVecOutput memory(bytes);
-  OIIO::Filesystem::IOProxy* proxy = &memory;
-  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format.oiioName);
-  if (!out) return Error{fmt::format("OpenImageIO has no {} writer ({})", format.oiioName, OIIO::geterror())};
-  // The name only labels messages; the bytes go to `memory`.
-  const std::string label = std::string("image") + std::string(format.extension);
-  if (!out->open(label, spec)) return Error{out->geterror()};
-  if (!out->write_image(pixelType, pixels)) {
-    const std::string reason = out->geterror();
-    out->close();
-    return Error{reason};
-  }
-  if (!out->close()) return Error{out->geterror()};
-  return bytes;
-}
-
-/// The Portable Float Map: a text header, then little-endian floats with the
-/// bottom row first (the format's convention). A negative scale marks the
-/// byte order as little-endian.
-Bytes encodePfm(const Image& image) {
-  static_assert(std::endian::native == std::endian::little, "PFM is written in the machine's byte order");
-  const std::string header = fmt::format("PF\n{} {}\n-1.0\n", image.width, image.height);
-  const std::size_t rowBytes = std::size_t(image.width) * sizeof(Rgb);
-  Bytes bytes(header.begin(), header.end());
-  bytes.resize(header.size() + rowBytes * std::size_t(image.height));
-  unsigned char* out = bytes.data() + header.size();
-  for (int y = image.height - 1; y >= 0; --y, out += rowBytes) {
-    std::memcpy(out, &image.pixels[std::size_t(y) * std::size_t(image.width)], rowBytes);
-  }
-  return bytes;
-}
-
 /// The largest finite half is 65504; brighter values become infinite.
 std::size_t countHalfOverflows(const Image& image) {
   std::size_t n = 0;
@@ -184,11 +106,9 @@ Result<Bytes> encodeLinear(const fs::path& file, const FormatEntry& format, cons
                            const ImageMetadata& metadata, const DisplayOptions& display, std::size_t nonFinite) {
   if (format.format == FileFormat::Pfm) {
     if (nonFinite > 0) spdlog::warn("{}: {} pixels are NaN or infinite; kept as they are", file.string(), nonFinite);
-    return encodePfm(image);
+    return image_codecs::encodePfm(image);
   }
   const bool half = format.format == FileFormat::Exr && !display.exrFullFloat;
-  OIIO::ImageSpec spec(image.width, image.height, 3, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-  addMetadata(spec, metadata);
   if (half) {
     if (const std::size_t n = countHalfOverflows(image); n > 0) {
       spdlog::warn("{}: {} pixels brighter than 65504, the largest half float, became infinite; "
@@ -202,10 +122,10 @@ Result<Bytes> encodeLinear(const fs::path& file, const FormatEntry& format, cons
     spdlog::warn("{}: {} pixels are NaN or infinite; {}", file.string(), nonFinite,
                  zeroNonFinite ? "written as 0" : "kept as they are");
   }
-  if (!zeroNonFinite) return encodeWithOiio(format, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
-  std::vector<Rgb> finite(image.pixels);
-  for (Rgb& c : finite) c = isFinite(c) ? c : Rgb(0.0f);
-  return encodeWithOiio(format, spec, OIIO::TypeDesc::FLOAT, finite.data());
+  if (!zeroNonFinite) return image_codecs::encodeLinearWithOiio(format.format, image, metadata, half);
+  Image finite = image;
+  for (Rgb& c : finite.pixels) c = isFinite(c) ? c : Rgb(0.0f);
+  return image_codecs::encodeLinearWithOiio(format.format, finite, metadata, half);
 }
 
 Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, const Image& image,
@@ -216,20 +136,31 @@ Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, con
     return Error{fmt::format("exposure {} is not a finite number of stops", display.exposure)};
   }
   if (nonFinite > 0) spdlog::warn("{}: {} pixels are NaN or infinite; written as 0", file.string(), nonFinite);
-
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  if (format.format == FileFormat::Jpeg) spec.attribute("Compression", "jpeg:95");
-  addMetadata(spec, metadata);
   const Bytes pixels = encodeForDisplay(image, display.exposure, *curve);
-  return encodeWithOiio(format, spec, OIIO::TypeDesc::UINT8, pixels.data());
+  return image_codecs::encodeDisplayWithOiio(format.format, image.width, image.height, pixels.data(), metadata);
 }
 
 }  // namespace
 
+Status image_codecs::checkBufferFits(std::int64_t width, std::int64_t height, int channels, int bytesPerChannel) {
+  if (width <= 0 || height <= 0) return Error{fmt::format("the image is empty ({} x {} pixels)", width, height)};
+  const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+  if (pixels > kMaxPixels) {
+    return Error{fmt::format("{} x {} pixels is too large (at most {} pixels)", width, height, kMaxPixels)};
+  }
+  const std::uint64_t bytes = pixels * std::uint64_t(channels) * std::uint64_t(bytesPerChannel);
+  const std::uint64_t available = availableMemoryBytes();
+  if (bytes > available) {
+    return Error{fmt::format("{} x {} pixels need {:.1f} MiB, but only {:.1f} MiB of memory are available", width,
+                             height, double(bytes) / (1 << 20), double(available) / (1 << 20))};
+  }
+  return {};
+}
+
 std::string supportedImageExtensions() {
   std::string list;
   for (const FormatEntry& entry : kFormats) {
+    if (!image_codecs::haveOpenImageIO() && entry.format != FileFormat::Pfm) continue;
     if (!list.empty()) list += ", ";
     list += entry.extension;
   }
@@ -246,9 +177,14 @@ Status writeImage(const fs::path& file, const Image& image, const ImageMetadata&
                                                : fmt::format("unknown image format '{}'", extension),
                              supportedImageExtensions())};
   }
+  if (format->format != FileFormat::Pfm && !image_codecs::haveOpenImageIO()) {
+    return Error{fmt::format("cannot write '{}': this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF); "
+                             "write .pfm, or rebuild with -DPENUMBRA_OPENIMAGEIO=ON",
+                             file.string())};
+  }
   // The conversion buffer and the encoded file, held at once.
   const int bytesPerChannel = isDisplayReferred(format->format) ? 2 : 8;
-  if (Status s = checkBufferFits(image.width, image.height, 3, bytesPerChannel); !s) {
+  if (Status s = image_codecs::checkBufferFits(image.width, image.height, 3, bytesPerChannel); !s) {
     return Error{fmt::format("cannot write '{}': {}", file.string(), s.message())};
   }
   if (image.width > format->maxDimension || image.height > format->maxDimension) {
@@ -282,41 +218,18 @@ Result<Image> readImage(const fs::path& file) {
   if (!fs::exists(file, ec)) return cannotRead("no such file");
   if (fs::is_directory(file, ec)) return cannotRead("it is a folder");
 
-  // PFM stores the bottom row first; OpenImageIO flips it only when asked in
-  // later versions, and by default in 2.4.
-  OIIO::ImageSpec config;
-  config.attribute("pnm:pfmflip", 1);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
-  if (!in) return cannotRead(OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int channels = spec.nchannels;
-  if (spec.deep) return cannotRead("deep images are not supported");
-  if (channels < 1) return cannotRead("the file has no channels");
-  if (Status s = checkBufferFits(spec.width, spec.height, channels, int(sizeof(float))); !s) {
-    return cannotRead(s.message());
-  }
-
-  try {
-    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) return cannotRead(in->geterror());
-    in->close();
-
-    // 8-bit files are sRGB unless they say otherwise; float files are linear.
-    const std::string colorSpace = lowercase(spec.get_string_attribute("oiio:ColorSpace"));
-    const bool integerFormat = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
-                               spec.format.basetype == OIIO::TypeDesc::UINT16;
-    const bool srgb = colorSpace == "srgb" || (colorSpace.empty() && integerFormat);
-
-    Image image(spec.width, spec.height);
-    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-      const float* p = &data[i * std::size_t(channels)];
-      Rgb c = channels >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
-      image.pixels[i] = srgb ? srgbToLinear(c) : c;
-    }
-    return image;
-  } catch (const std::exception& e) {
-    return cannotRead(e.what());
-  }
+  const FormatEntry* format = formatOf(file);
+  // Our own PFM reader when OpenImageIO is absent; with it, OpenImageIO
+  // reads every format, PFM included, so both paths are exercised by tests.
+  Result<Image> read = !image_codecs::haveOpenImageIO() && format && format->format == FileFormat::Pfm
+                           ? image_codecs::decodePfm(file)
+                       : image_codecs::haveOpenImageIO()
+                           ? image_codecs::decodeWithOiio(file)
+                           : Result<Image>(Error{"this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF), so it "
+                                                 "reads only .pfm; convert the file or rebuild with "
+                                                 "-DPENUMBRA_OPENIMAGEIO=ON"});
+  if (!read) return cannotRead(read.error().message);
+  return read;
 }
 
 }  // namespace penumbra

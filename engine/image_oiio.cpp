@@ -1,0 +1,146 @@
+// The formats other than PFM, through OpenImageIO; without it (a build with
+// -DPENUMBRA_OPENIMAGEIO=OFF) each entry says so, and image_io.cpp refuses
+// those formats before it gets here.
+#include "engine/image_codecs.h"
+
+#if PENUMBRA_HAS_OPENIMAGEIO
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "engine/color.h"
+#endif
+
+namespace penumbra::image_codecs {
+
+#if PENUMBRA_HAS_OPENIMAGEIO
+
+namespace {
+
+static_assert(sizeof(Rgb) == 3 * sizeof(float), "pixels are handed to OpenImageIO as packed float triples");
+
+/// OpenImageIO's plugin for a format; it encodes to memory, so no file name tells it.
+const char* pluginName(FileFormat format) {
+  switch (format) {
+    case FileFormat::Exr: return "openexr";
+    case FileFormat::Hdr: return "hdr";
+    case FileFormat::Pfm: return "pnm";
+    case FileFormat::Png: return "png";
+    case FileFormat::Jpeg: return "jpeg";
+  }
+  return "";
+}
+
+void addMetadata(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
+  // No DateTime: the same scene, settings and seed give the same bytes.
+  spec.attribute("Software", "penumbra " PENUMBRA_VERSION);
+  spec.attribute("penumbra:version", PENUMBRA_VERSION);
+  spec.attribute("penumbra:spp", metadata.spp);
+  spec.attribute("penumbra:render_seconds", OIIO::TypeDesc::DOUBLE, &metadata.renderSeconds);
+  // OpenEXR has no 64-bit integer attribute; decimal text keeps every seed exact.
+  spec.attribute("penumbra:seed", std::to_string(metadata.seed));
+  if (!metadata.scene.empty()) spec.attribute("penumbra:scene", metadata.scene);
+  if (!metadata.integrator.empty()) spec.attribute("penumbra:integrator", metadata.integrator);
+}
+
+/// The whole file, encoded in memory. OpenImageIO's plugins do not all
+/// report failed writes (2.4's PNG writer ignores them), so the bytes are
+/// written by writeBytesAtomically, which checks every one.
+Result<Bytes> encode(FileFormat format, OIIO::ImageSpec spec, OIIO::TypeDesc pixelType, const void* pixels) {
+  Bytes bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  OIIO::Filesystem::IOProxy* proxy = &memory;
+  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(pluginName(format));
+  if (!out) return Error{fmt::format("OpenImageIO has no {} writer ({})", pluginName(format), OIIO::geterror())};
+  // The name only labels messages; the bytes go to `memory`.
+  if (!out->open(std::string("image.") + pluginName(format), spec)) return Error{out->geterror()};
+  if (!out->write_image(pixelType, pixels)) {
+    const std::string reason = out->geterror();
+    out->close();
+    return Error{reason};
+  }
+  if (!out->close()) return Error{out->geterror()};
+  return bytes;
+}
+
+std::string lowercase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+}  // namespace
+
+bool haveOpenImageIO() { return true; }
+
+Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const ImageMetadata& metadata,
+                                   bool halfFloat) {
+  OIIO::ImageSpec spec(image.width, image.height, 3, halfFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+  addMetadata(spec, metadata);
+  return encode(format, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
+}
+
+Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, const unsigned char* srgb,
+                                    const ImageMetadata& metadata) {
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  if (format == FileFormat::Jpeg) spec.attribute("Compression", "jpeg:95");
+  addMetadata(spec, metadata);
+  return encode(format, spec, OIIO::TypeDesc::UINT8, srgb);
+}
+
+Result<Image> decodeWithOiio(const std::filesystem::path& file) {
+  // PFM stores the bottom row first; OpenImageIO flips it only when asked in
+  // later versions, and by default in 2.4.
+  OIIO::ImageSpec config;
+  config.attribute("pnm:pfmflip", 1);
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
+  if (!in) return Error{OIIO::geterror()};
+  const OIIO::ImageSpec& spec = in->spec();
+  const int channels = spec.nchannels;
+  if (spec.deep) return Error{"deep images are not supported"};
+  if (channels < 1) return Error{"the file has no channels"};
+  if (Status s = checkBufferFits(spec.width, spec.height, channels, int(sizeof(float))); !s) return Error{s.message()};
+
+  try {
+    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) return Error{in->geterror()};
+    in->close();
+
+    // 8-bit files are sRGB unless they say otherwise; float files are linear.
+    const std::string colorSpace = lowercase(spec.get_string_attribute("oiio:ColorSpace"));
+    const bool integerFormat =
+        spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+    const bool srgb = colorSpace == "srgb" || (colorSpace.empty() && integerFormat);
+
+    Image image(spec.width, spec.height);
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+      const float* p = &data[i * std::size_t(channels)];
+      Rgb c = channels >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
+      image.pixels[i] = srgb ? srgbToLinear(c) : c;
+    }
+    return image;
+  } catch (const std::exception& e) {
+    return Error{e.what()};
+  }
+}
+
+#else  // no OpenImageIO in this build
+
+namespace {
+Error noOpenImageIO() { return Error{"this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF)"}; }
+}  // namespace
+
+bool haveOpenImageIO() { return false; }
+Result<Bytes> encodeLinearWithOiio(FileFormat, const Image&, const ImageMetadata&, bool) { return noOpenImageIO(); }
+Result<Bytes> encodeDisplayWithOiio(FileFormat, int, int, const unsigned char*, const ImageMetadata&) {
+  return noOpenImageIO();
+}
+Result<Image> decodeWithOiio(const std::filesystem::path&) { return noOpenImageIO(); }
+
+#endif
+
+}  // namespace penumbra::image_codecs
