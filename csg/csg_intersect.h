@@ -4,7 +4,8 @@
 // by the set operations, and the first boundary of the result inside the
 // ray's extent is the hit. Spans are never clipped to the extent, so a ray
 // that starts inside the solid hits its exit: CSG glass refracts correctly.
-// Fixed-size buffers on the stack; nothing is allocated per ray.
+// Fixed-size buffers on the stack; nothing is allocated per ray. Mesh leaves
+// (mesh_leaf.h) are host code: a tree with one is not for CUDA kernels.
 #include "csg/csg_solid.h"
 #include "csg/csg_spans.h"
 #include "engine/shape_intersect.h"
@@ -27,9 +28,15 @@ struct CsgSurface {
 
 namespace detail {
 
-PN_HOST_DEVICE inline void csgLeafSpans(const CsgLeaf& leaf, std::uint16_t id, const Ray& ray, CsgSpanList& out) {
+PN_HOST_DEVICE inline void csgLeafSpans(const CsgSolid& solid, std::uint16_t id, const Ray& ray, float eps,
+                                        CsgSpanList& out) {
   out.count = 0;
+  const CsgLeaf& leaf = solid.leaves[id];
   const Ray local = leaf.identity ? ray : leaf.leafFromWorld.ray(ray);
+  if (leaf.kind == CsgNodeKind::Mesh) {
+    csgMeshSpans(solid.meshes[leaf.mesh], local, eps, id, out);  // an affine map keeps t, and so eps
+    return;
+  }
   if (leaf.kind == CsgNodeKind::Torus) {
     SolidSpan spans[2];
     const int n = intersectSpans(leaf.torus, local, spans);
@@ -66,7 +73,7 @@ PN_HOST_DEVICE inline const CsgSpanList* evaluateCsg(const CsgSolid& solid, cons
     const CsgInstruction in = program[s];
     if (in.step == CsgStep::PushLeaf) {
       if (top == kCsgMaxPendingLists) return nullptr;  // refused at load time; kept for memory safety
-      csgLeafSpans(solid.leaves[in.leaf], in.leaf, ray, *stack[top++]);
+      csgLeafSpans(solid, in.leaf, ray, eps, *stack[top++]);
       continue;
     }
     if (top < 2) return nullptr;
@@ -121,7 +128,9 @@ PN_HOST_DEVICE inline bool insideCsg(const CsgSolid& solid, const Vec3& p) {
       if (top == kCsgMaxPendingLists) return false;
       const CsgLeaf& leaf = solid.leaves[in.leaf];
       const Vec3 local = leaf.identity ? p : leaf.leafFromWorld.point(p);
-      stack[top++] = leaf.kind == CsgNodeKind::Torus ? insideShape(leaf.torus, local) : insideShape(leaf.shape, local);
+      stack[top++] = leaf.kind == CsgNodeKind::Torus  ? insideShape(leaf.torus, local)
+                     : leaf.kind == CsgNodeKind::Mesh ? insideCsgMesh(solid.meshes[leaf.mesh], local)
+                                                      : insideShape(leaf.shape, local);
       continue;
     }
     if (top < 2) return false;
@@ -140,8 +149,9 @@ PN_HOST_DEVICE inline CsgSurface csgSurface(const CsgSolid& solid, const Ray& ra
   // The normal passed in only breaks ties between faces; the surface point decides.
   const SpanPoint crossing{hit.t, Vec3(0.0f, 1.0f, 0.0f)};
   CsgSurface s;
-  s.local = leaf.kind == CsgNodeKind::Torus ? surfacePoint(leaf.torus, local, crossing)
-                                            : surfacePoint(leaf.shape, local, crossing);
+  s.local = leaf.kind == CsgNodeKind::Torus  ? surfacePoint(leaf.torus, local, crossing)
+            : leaf.kind == CsgNodeKind::Mesh ? csgMeshSurface(solid.meshes[leaf.mesh], local, hit.t)
+                                             : surfacePoint(leaf.shape, local, crossing);
   if (hit.flipped) s.local.normal = -s.local.normal;
   s.leaf = hit.leaf;
   s.material = leaf.material;

@@ -15,20 +15,10 @@ namespace {
 /// relative to the tree's size: far above double rounding, far below a facet.
 constexpr double kRelativePlaneEpsilon = 1e-7;
 
-Bounds3 finiteExtent(const CsgTree& tree) {
-  Bounds3 extent;
-  for (const CsgNode& n : tree.nodes) {
-    if (!n.isLeaf()) continue;
-    const Bounds3 local = n.kind == CsgNodeKind::Torus ? shapeBounds(n.torus) : shapeBounds(n.shape);
-    if (isFinite(local.lower) && isFinite(local.upper)) extent.extend(n.worldFromNode.bounds(local));
-  }
-  return extent;
-}
-
 class PolygonBuilder {
  public:
   PolygonBuilder(const CsgTree& tree, double tolerance)
-      : tree_(tree), tolerance_(tolerance), materials_(csgLeafMaterials(tree)), extent_(finiteExtent(tree)) {
+      : tree_(tree), tolerance_(tolerance), materials_(csgLeafMaterials(tree)), extent_(csgFiniteLeafBounds(tree)) {
     epsilon_ = kRelativePlaneEpsilon * (extent_.empty() ? 1.0 : std::max(1e-30, double(glm::length(extent_.diagonal()))));
   }
 
@@ -39,6 +29,8 @@ class PolygonBuilder {
       std::vector<BspPolygon> polygons;
       if (n.kind == CsgNodeKind::Torus) {
         polygons = tessellate(n.torus, tolerance_ / scaleOf(n.worldFromNode), material);
+      } else if (n.kind == CsgNodeKind::Mesh) {
+        polygons = tessellate(tree_.meshes[n.mesh], material);
       } else {
         // The half-space's square must cross the tree where the tree is, so its extent is in the shape's space.
         const Bounds3 local = extent_.empty() ? extent_ : n.worldFromNode.inverse().bounds(extent_);
@@ -218,7 +210,7 @@ TriangleMesh weldPolygons(const std::vector<BspPolygon>& polygons, double weldDi
 Result<TriangleMesh> csgMesh(const CsgTree& tree, double tolerance) {
   Result<std::vector<BspPolygon>> polygons = csgPolygons(tree, tolerance);
   if (!polygons) return polygons.error();
-  const Bounds3 extent = finiteExtent(tree);
+  const Bounds3 extent = csgFiniteLeafBounds(tree);
   const double size = extent.empty() ? 1.0 : double(glm::length(extent.diagonal()));
   // BSP split points lie on both polygons of an edge to within double rounding,
   // so welding needs no more than a few ulps of the scene's size.

@@ -10,38 +10,31 @@ namespace {
 
 bool isBounded(const Bounds3& b) { return isFinite(b.lower) && isFinite(b.upper); }
 
-Bounds3 unbounded() {
-  Bounds3 b;
-  b.lower = Vec3(-kInfinity);
-  b.upper = Vec3(kInfinity);
-  return b;
-}
-
 class Compiler {
  public:
   Compiler(const CsgTree& tree, CsgSolid& solid)
       : tree_(tree), solid_(solid), materials_(csgLeafMaterials(tree)), capacities_(csgNodeCapacities(tree)) {}
 
-  /// Emits the node's program and returns its bounds.
-  Bounds3 emit(std::uint32_t index) {
+  /// Emits the node's program.
+  void emit(std::uint32_t index) {
     const CsgNode& n = tree_.node(index);
-    if (n.isLeaf()) return emitLeaf(index);
+    if (n.isLeaf()) {
+      emitLeaf(index);
+      return;
+    }
     const std::vector<std::uint32_t> order = csgOperandOrder(tree_, index, capacities_);
     const CsgStep step = n.op == CsgOp::Union          ? CsgStep::Union
                          : n.op == CsgOp::Intersection ? CsgStep::Intersection
                                                        : CsgStep::Difference;
-    Bounds3 bounds = emit(order[0]);
+    emit(order[0]);
     for (std::size_t i = 1; i < order.size(); ++i) {
-      const Bounds3 operand = emit(order[i]);
+      emit(order[i]);
       solid_.program.push_back({step, 0});
-      if (n.op == CsgOp::Union) bounds.extend(operand);
-      else if (n.op == CsgOp::Intersection) bounds = bounds.intersect(operand);
     }
-    return bounds;
   }
 
  private:
-  Bounds3 emitLeaf(std::uint32_t index) {
+  void emitLeaf(std::uint32_t index) {
     const CsgNode& n = tree_.node(index);
     CsgLeaf leaf;
     leaf.worldFromLeaf = n.worldFromNode;
@@ -52,23 +45,21 @@ class Compiler {
     leaf.identity = n.worldFromNode.isIdentity();
     leaf.material = materials_[index].value_or(0);
     leaf.node = index;
-    const Bounds3 local = n.kind == CsgNodeKind::Torus ? shapeBounds(n.torus) : shapeBounds(n.shape);
-    leaf.bounded = isBounded(local);
-    leaf.worldBounds = leaf.bounded ? n.worldFromNode.bounds(local) : unbounded();
+    leaf.mesh = 0;
+    if (n.kind == CsgNodeKind::Mesh) {
+      leaf.mesh = std::uint32_t(solid_.meshes.size());
+      solid_.meshes.push_back(buildCsgMeshLeaf(tree_.meshes[n.mesh], capacities_[index].spans));
+    }
+    leaf.bounded = isBounded(csgLeafLocalBounds(tree_, n));
+    leaf.worldBounds = csgNodeBounds(tree_, index);
     solid_.program.push_back({CsgStep::PushLeaf, std::uint16_t(solid_.leaves.size())});
     solid_.leaves.push_back(leaf);
-    if (!leaf.bounded) return unbounded();
-    finite_.extend(leaf.worldBounds);
-    return leaf.worldBounds;
   }
 
   const CsgTree& tree_;
   CsgSolid& solid_;
   std::vector<std::optional<MaterialId>> materials_;
   std::vector<CsgCapacity> capacities_;
-
- public:
-  Bounds3 finite_;  // all bounded leaves together: the tree's scale, for the tolerance
 };
 
 }  // namespace
@@ -78,9 +69,9 @@ Result<CsgSolid> compileCsg(const CsgTree& tree) {
   if (!problem.empty()) return Error{problem};
   CsgSolid solid;
   solid.capacity = csgCapacityNeeded(tree);
-  Compiler compiler(tree, solid);
-  solid.bounds = compiler.emit(tree.root);
-  const Bounds3& scale = compiler.finite_;
+  Compiler(tree, solid).emit(tree.root);
+  solid.bounds = csgTreeBounds(tree);
+  const Bounds3 scale = csgFiniteLeafBounds(tree);
   // The tree's size sets what counts as a feature; its distance from the
   // origin sets how far apart rounding puts coincident surfaces.
   solid.tolerance =

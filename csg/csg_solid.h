@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "csg/mesh_leaf.h"
 #include "engine/csg_tree.h"
 #include "engine/status.h"
 
@@ -18,6 +19,7 @@ struct CsgLeaf {
   Transform leafFromWorld;
   Shape shape;
   Torus torus;
+  std::uint32_t mesh;  // CsgNodeKind::Mesh: index into CsgSolid::meshes
   CsgNodeKind kind;
   bool identity;  // worldFromLeaf is the identity: skip moving the ray
   bool bounded;          // false for half-spaces
@@ -36,6 +38,7 @@ struct CsgInstruction {  // 4 bytes
 struct CsgSolid {
   std::vector<CsgLeaf> leaves;
   std::vector<CsgInstruction> program;
+  std::vector<CsgMeshLeaf> meshes;  // the mesh leaves' triangles and BVHs
   /// The solid's box, following the operations: a union's is the union of
   /// its operands', an intersection's their overlap, a difference's its first
   /// operand's. Infinite on the axes where a half-space leaves it unbounded.

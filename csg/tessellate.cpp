@@ -130,6 +130,17 @@ std::vector<BspPolygon> tessellate(const Torus& torus, double tolerance, Materia
   return out;
 }
 
+std::vector<BspPolygon> tessellate(const TriangleMesh& mesh, MaterialId material) {
+  std::vector<BspPolygon> out;
+  out.reserve(mesh.triangleCount());
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+    addPolygon(out,
+               {DVec3(mesh.positions[mesh.indices[3 * t]]), DVec3(mesh.positions[mesh.indices[3 * t + 1]]),
+                DVec3(mesh.positions[mesh.indices[3 * t + 2]])},
+               material);
+  return out;
+}
+
 void transformPolygons(std::vector<BspPolygon>& polygons, const Transform& worldFromObject) {
   const glm::dmat4 m(worldFromObject.m);
   const bool mirrors = glm::determinant(glm::dmat3(m)) < 0.0;

@@ -8,6 +8,7 @@
 
 #include "csg/bsp.h"
 #include "engine/bounds.h"
+#include "engine/mesh.h"
 #include "engine/shape.h"
 #include "engine/torus.h"
 #include "engine/transform.h"
@@ -22,6 +23,8 @@ int circleSegments(double radius, double tolerance);
 /// tree), which is all a BSP tree needs of it: behind the plane is inside.
 std::vector<BspPolygon> tessellate(const Shape& shape, double tolerance, MaterialId material, const Bounds3& extent);
 std::vector<BspPolygon> tessellate(const Torus& torus, double tolerance, MaterialId material);
+/// A mesh leaf is its own tessellation: one polygon per triangle (zero-area ones dropped).
+std::vector<BspPolygon> tessellate(const TriangleMesh& mesh, MaterialId material);
 
 /// Moves polygons to world space, keeping the winding outward under a mirroring transform.
 void transformPolygons(std::vector<BspPolygon>& polygons, const Transform& worldFromObject);

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "engine/shape_intersect.h"
+
 namespace penumbra {
 
 namespace {
@@ -22,6 +24,11 @@ void computeCapacities(const CsgTree& tree, std::uint32_t index, std::vector<Csg
   }
   if (n.kind == CsgNodeKind::Torus) {
     out[index] = {2, 1, 1};
+    return;
+  }
+  if (n.kind == CsgNodeKind::Mesh) {
+    const std::size_t triangles = n.mesh < tree.meshes.size() ? tree.meshes[n.mesh].triangleCount() : 0;
+    out[index] = {int(std::clamp<std::size_t>(triangles / 2, 1, kCsgMeshLeafSpans)), 1, 1};
     return;
   }
   for (std::uint32_t i = 0; i < n.childCount; ++i) computeCapacities(tree, tree.child(n, i), out);
@@ -51,6 +58,8 @@ std::string problemAt(const CsgTree& tree, std::uint32_t index, std::uint32_t de
                        label);
   const std::optional<MaterialId> material = n.material ? n.material : inherited;
   if (n.isLeaf()) {
+    if (n.kind == CsgNodeKind::Mesh && n.mesh >= tree.meshes.size())
+      return fmt::format("{}: this CSG mesh leaf names mesh {} of the tree's {}", label, n.mesh, tree.meshes.size());
     if (!material) return fmt::format("{}: this CSG leaf has no material; name one on it or on a node above it", label);
     return {};
   }
@@ -95,6 +104,16 @@ std::uint32_t CsgTree::addTorus(const Torus& t, const Transform& worldFromNode, 
   n.torus = t;
   n.worldFromNode = worldFromNode;
   n.material = material;
+  return addLeafNode(*this, std::move(n));
+}
+
+std::uint32_t CsgTree::addMesh(TriangleMesh mesh, const Transform& worldFromNode, std::optional<MaterialId> material) {
+  CsgNode n;
+  n.kind = CsgNodeKind::Mesh;
+  n.mesh = std::uint32_t(meshes.size());
+  n.worldFromNode = worldFromNode;
+  n.material = material;
+  meshes.push_back(std::move(mesh));
   return addLeafNode(*this, std::move(n));
 }
 
@@ -171,6 +190,56 @@ std::string csgTreeProblem(const CsgTree& tree) {
                        "more than the {} the tracer has; put the deepest child of each operation first",
                        tree.name, need.pendingLists, kCsgMaxPendingLists);
   return {};
+}
+
+Bounds3 csgLeafLocalBounds(const CsgTree& tree, const CsgNode& leaf) {
+  switch (leaf.kind) {
+    case CsgNodeKind::Torus: return shapeBounds(leaf.torus);
+    case CsgNodeKind::Mesh: return leaf.mesh < tree.meshes.size() ? tree.meshes[leaf.mesh].bounds() : Bounds3();
+    case CsgNodeKind::Shape: return shapeBounds(leaf.shape);
+    case CsgNodeKind::Operation: break;
+  }
+  return {};
+}
+
+namespace {
+
+bool isBounded(const Bounds3& b) { return isFinite(b.lower) && isFinite(b.upper); }
+
+Bounds3 everywhere() {
+  Bounds3 b;
+  b.lower = Vec3(-kInfinity);
+  b.upper = Vec3(kInfinity);
+  return b;
+}
+
+}  // namespace
+
+Bounds3 csgNodeBounds(const CsgTree& tree, std::uint32_t index) {
+  const CsgNode& n = tree.node(index);
+  if (n.isLeaf()) {
+    const Bounds3 local = csgLeafLocalBounds(tree, n);
+    return isBounded(local) ? n.worldFromNode.bounds(local) : everywhere();
+  }
+  if (n.childCount == 0) return {};
+  Bounds3 bounds = csgNodeBounds(tree, tree.child(n, 0));
+  if (n.op == CsgOp::Difference) return bounds;  // what is subtracted only ever shrinks it
+  for (std::uint32_t i = 1; i < n.childCount; ++i) {
+    const Bounds3 operand = csgNodeBounds(tree, tree.child(n, i));
+    if (n.op == CsgOp::Union) bounds.extend(operand);
+    else bounds = bounds.intersect(operand);
+  }
+  return bounds;
+}
+
+Bounds3 csgFiniteLeafBounds(const CsgTree& tree) {
+  Bounds3 extent;
+  for (const CsgNode& n : tree.nodes) {
+    if (!n.isLeaf()) continue;
+    const Bounds3 local = csgLeafLocalBounds(tree, n);
+    if (isBounded(local)) extent.extend(n.worldFromNode.bounds(local));
+  }
+  return extent;
 }
 
 std::vector<std::optional<MaterialId>> csgLeafMaterials(const CsgTree& tree) {

@@ -5,7 +5,8 @@
 //
 // Operations: n-ary union and intersection, and difference (the first child
 // minus all the others). Leaves: the analytic shapes of shape.h and the torus,
-// each in its own space. Every node carries worldFromNode, already composed
+// each in its own space, and closed triangle meshes (held by the tree, so that
+// it stays self-contained data). Every node carries worldFromNode, already composed
 // down the tree (the parent's worldFromNode times the node's own transform),
 // and optionally its own material; a leaf's surfaces take the material of the
 // nearest node on its path to the root that names one, so a child's own
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/mesh.h"
 #include "engine/shape.h"
 #include "engine/torus.h"
 #include "engine/transform.h"
@@ -30,15 +32,22 @@ using MaterialId = std::uint32_t;
 inline constexpr int kCsgMaxSpans = 32;
 inline constexpr int kCsgMaxPendingLists = 8;
 inline constexpr std::uint32_t kCsgMaxLeaves = 0xFFFFu;  // leaf ids are 16 bits in the evaluator
+/// The spans a mesh leaf is budgeted per ray (fewer for meshes of few
+/// triangles: a closed mesh of T triangles gives at most T/2). A ray whose
+/// line crosses a mesh in more separate spans has the extra ones merged into
+/// its last, so a very non-convex mesh seen along an unlucky line fills in
+/// between its far parts rather than overflowing the evaluator's lists.
+inline constexpr int kCsgMeshLeafSpans = 8;
 
 enum class CsgOp : std::uint8_t { Union, Intersection, Difference };
-enum class CsgNodeKind : std::uint8_t { Operation, Shape, Torus };
+enum class CsgNodeKind : std::uint8_t { Operation, Shape, Torus, Mesh };
 
 struct CsgNode {
   CsgNodeKind kind = CsgNodeKind::Operation;
   CsgOp op = CsgOp::Union;                       // operations
   Shape shape;                                   // CsgNodeKind::Shape, in the node's space
   Torus torus;                                   // CsgNodeKind::Torus, in the node's space
+  std::uint32_t mesh = 0;                        // CsgNodeKind::Mesh: index into CsgTree::meshes, in the node's space
   std::uint32_t firstChild = 0;                  // operations: CsgTree::children[firstChild, + childCount)
   std::uint32_t childCount = 0;
   Transform worldFromNode;                       // composed down the tree
@@ -52,6 +61,7 @@ struct CsgTree {
   std::string name;
   std::vector<CsgNode> nodes;
   std::vector<std::uint32_t> children;  // node indices, each operation's run contiguous
+  std::vector<TriangleMesh> meshes;     // the mesh leaves' triangles, closed and wound outward
   std::uint32_t root = 0;
 
   // Building by hand (tests, tools): children first, then the operation over
@@ -60,6 +70,9 @@ struct CsgTree {
                          std::optional<MaterialId> material = std::nullopt);
   std::uint32_t addTorus(const Torus& torus, const Transform& worldFromNode = {},
                          std::optional<MaterialId> material = std::nullopt);
+  /// The mesh must be closed and consistently wound outward (closedMeshProblem, engine/mesh_solid.h).
+  std::uint32_t addMesh(TriangleMesh mesh, const Transform& worldFromNode = {},
+                        std::optional<MaterialId> material = std::nullopt);
   std::uint32_t addOperation(CsgOp op, std::initializer_list<std::uint32_t> operands,
                              std::optional<MaterialId> material = std::nullopt);
   std::uint32_t addOperation(CsgOp op, const std::vector<std::uint32_t>& operands,
@@ -74,7 +87,7 @@ struct CsgTree {
 };
 
 /// What evaluating a tree can take at worst, from its shape alone: spans in
-/// one list (a shape gives 1, a torus 2; a union or difference at most the sum
+/// one list (a shape gives 1, a torus 2, a mesh kCsgMeshLeafSpans or fewer; a union or difference at most the sum
 /// of its operands', an intersection at most the sum less one per extra
 /// operand) and span lists pending at once (children combined left to right
 /// into the first: an operation holds its accumulator while the next child
@@ -99,6 +112,20 @@ std::vector<CsgCapacity> csgNodeCapacities(const CsgTree& tree);
 /// without children, a difference of one child, a degenerate transform, a
 /// leaf without a material, or more spans or depth than the evaluator holds.
 std::string csgTreeProblem(const CsgTree& tree);
+
+/// A leaf's box in its own space: infinite for a half-space.
+Bounds3 csgLeafLocalBounds(const CsgTree& tree, const CsgNode& leaf);
+
+/// The box of the node's solid in the tree's space, following the
+/// operations: a union's is the union of its operands', an intersection's
+/// their overlap, a difference's its first operand's. Infinite on the axes
+/// where a half-space leaves it unbounded; empty where an intersection is.
+Bounds3 csgNodeBounds(const CsgTree& tree, std::uint32_t node);
+inline Bounds3 csgTreeBounds(const CsgTree& tree) {
+  return tree.nodes.empty() ? Bounds3() : csgNodeBounds(tree, tree.root);
+}
+/// All bounded leaves' boxes together, in the tree's space: its scale.
+Bounds3 csgFiniteLeafBounds(const CsgTree& tree);
 
 /// The material of a leaf's surfaces: its own, or the nearest ancestor's.
 std::vector<std::optional<MaterialId>> csgLeafMaterials(const CsgTree& tree);

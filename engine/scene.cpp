@@ -32,6 +32,13 @@ Bounds3 Scene::bounds() const {
     if (s.shape.kind == ShapeKind::Plane) continue;  // unbounded; it would swallow the rest
     b.extend(s.worldFromObject.bounds(shapeBounds(s.shape)));
   }
+  for (const CsgTree& tree : csgs) {
+    Bounds3 box = csgTreeBounds(tree);
+    // A half-space in a union leaves the tree unbounded; like a plane it
+    // would swallow the rest, so only its bounded leaves' part counts.
+    if (!isFinite(box.lower) || !isFinite(box.upper)) box = box.intersect(csgFiniteLeafBounds(tree));
+    if (!box.empty()) b.extend(box);
+  }
   return b;
 }
 

@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include "engine/diagnostics.h"
+#include "engine/mesh_solid.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra::scene_detail {
 namespace {
 
-constexpr const char* kLeafTypes = "sphere, box, cylinder, cone, plane, torus or csg";
+constexpr const char* kLeafTypes = "sphere, box, cylinder, cone, plane, torus, mesh or csg";
 
 class CsgReader {
  public:
@@ -21,12 +22,11 @@ class CsgReader {
                 fmt::format("use an object of type {}", kLeafTypes));
     if (!node.json().contains("type")) node.fail("a CSG operand needs a \"type\"", fmt::format("use {}", kLeafTypes));
     const Node typeNode = node.member("type");
-    if (typeNode.json().is_string() && (typeNode.json() == "mesh" || typeNode.json() == "group"))
-      typeNode.fail(fmt::format("a {} cannot be a CSG operand (yet)", std::string(typeNode.json())),
-                    fmt::format("use one of {}; closed triangle meshes as CSG solids are not supported yet",
-                                kLeafTypes));
+    if (typeNode.json().is_string() && typeNode.json() == "group")
+      typeNode.fail("a group cannot be a CSG operand",
+                    fmt::format("use one of {}; a union (\"op\": \"union\") groups solids", kLeafTypes));
     const std::string type =
-        readChoice(typeNode, {"csg", "sphere", "box", "cylinder", "cone", "plane", "torus"});
+        readChoice(typeNode, {"csg", "sphere", "box", "cylinder", "cone", "plane", "torus", "mesh"});
     const ObjectReader r = readerFor(node, type);
 
     Transform world = worldFromParent;
@@ -48,7 +48,9 @@ class CsgReader {
       if (!material)
         node.fail(fmt::format("this CSG {} has no \"material\"", type),
                   "name one on it, on an enclosing CSG node or on an enclosing group");
-      index = type == "torus" ? tree_.addTorus(readTorus(r), world) : tree_.addShape(context_.readShape(r, type), world);
+      if (type == "mesh") index = tree_.addMesh(readSolidMesh(r, name), world);
+      else if (type == "torus") index = tree_.addTorus(readTorus(r), world);
+      else index = tree_.addShape(context_.readShape(r, type), world);
     }
     CsgNode& n = tree_.nodes[index];
     n.material = own;
@@ -67,6 +69,7 @@ class CsgReader {
       return ObjectReader(node, "a cone",
                           {"type", "name", "material", "transform", "base", "base_radius", "top", "top_radius"});
     if (type == "plane") return ObjectReader(node, "a plane", {"type", "name", "material", "transform", "point", "normal"});
+    if (type == "mesh") return ObjectReader(node, "a mesh", {"type", "name", "material", "transform", "file", "smooth"});
     return ObjectReader(node, "a torus", {"type", "name", "material", "transform", "major_radius", "minor_radius"});
   }
 
@@ -85,6 +88,28 @@ class CsgReader {
     const std::uint32_t index = tree_.addOperation(csgOp, operands);
     tree_.nodes[index].worldFromNode = world;
     return index;
+  }
+
+  /// The mesh, checked to bound a solid: closed, consistently wound, outward.
+  TriangleMesh readSolidMesh(const ObjectReader& r, const std::string& name) const {
+    const Node fileNode = r.require("file");
+    if (!context_.readMesh) fileNode.fail("this reader of CSG trees can not load mesh files");
+    TriangleMesh mesh = context_.readMesh(r);
+    const std::string file = fileNode.json().is_string() ? std::string(fileNode.json()) : mesh.name;
+    const std::string problem = closedMeshProblem(mesh);
+    if (!problem.empty())
+      fileNode.fail(fmt::format("CSG leaf \"{}\": the mesh \"{}\" is not a closed solid: {}", name, file, problem),
+                    "a CSG operand must be a closed, consistently wound mesh; mend the file, or use it as a "
+                    "plain \"mesh\" object outside the CSG tree");
+    if (signedVolume(mesh) < 0.0) {
+      reverseWinding(mesh);
+      if (context_.diagnostics)
+        context_.diagnostics->warn("csg-mesh-inside-out",
+                                   fmt::format("{}: CSG leaf \"{}\": the mesh \"{}\" is wound inside out (clockwise "
+                                               "seen from outside); it was turned over",
+                                               fileNode.where().str(), name, file));
+    }
+    return mesh;
   }
 
   static Torus readTorus(const ObjectReader& r) {

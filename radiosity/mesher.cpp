@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "engine/polygon_triangulate.h"
+#include "radiosity/mesher_solids.h"
 
 namespace penumbra {
 namespace {
@@ -269,11 +270,7 @@ RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits
       endPatch(mesh, patch);
     }
   }
-  for (const ShapeInstance& shape : scene.shapes)
-    diagnostics.warn("radiosity.analytic-shape",
-                     "radiosity: analytic shape '" + shape.name +
-                         "' is not meshed yet (tessellation of analytic shapes is a later module); it is ignored by "
-                         "the radiosity solution");
+  addSolidPatches(mesh, scene, limits, diagnostics);
   return mesh;
 }
 

@@ -8,7 +8,8 @@
 // two walls stays sharp when vertex radiosities are averaged for display.
 //
 // Element ids run from 0 in scene order: Scene::polygons first, then the mesh
-// instances, each triangle in order, its elements in grid order.
+// instances, each triangle in order, its elements in grid order, then the
+// analytic shapes and the CSG solids, each facet in order (mesher_solids.h).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -21,12 +22,13 @@
 namespace penumbra {
 
 /// Where a patch came from in the Scene.
-enum class PatchSource : std::uint8_t { Polygon, MeshTriangle };
+/// Shape and Csg patches are the facets of a tessellated solid (mesher_solids.h).
+enum class PatchSource : std::uint8_t { Polygon, MeshTriangle, Shape, Csg };
 
 struct Patch {
   PatchSource source;
-  std::uint32_t object;    // index into Scene::polygons or Scene::meshInstances
-  std::uint32_t triangle;  // the triangle within the mesh; 0 for polygons
+  std::uint32_t object;    // index into Scene::polygons, meshInstances, shapes or csgs
+  std::uint32_t triangle;  // the triangle within the mesh, the facet within a solid; 0 for polygons
   MaterialId material;
   std::uint32_t firstElement;
   std::uint32_t elementCount;
@@ -45,10 +47,18 @@ struct Element {
   DVec3 normal;    // unit, the front
 };
 
+/// A vertex adaptive subdivision made at the midpoint of edge (a, b). While
+/// an element still has the whole edge (a, b), the vertex is a T-junction on
+/// it and the display takes its value from a and b (radiosity/adaptive.h).
+struct EdgeMidpoint {
+  std::uint32_t a, b, midpoint;
+};
+
 struct RadiosityMesh {
   std::vector<DVec3> vertices;
   std::vector<Element> elements;
   std::vector<Patch> patches;
+  std::vector<EdgeMidpoint> midpoints;  // in order of creation; empty unless adaptively refined
 
   std::size_t size() const { return elements.size(); }
   const DVec3& corner(const Element& e, std::uint32_t k) const { return vertices[e.vertices[k]]; }
@@ -60,8 +70,14 @@ struct RadiosityMesh {
 struct MeshingLimits {
   double maxElementArea = 0.0;
   double maxElementEdge = 0.0;
+  /// Largest distance of a facet from the curved surface of an analytic
+  /// shape or CSG solid it stands for, scene units; 0: kDefaultRelativeTessellation
+  /// of each solid's size (mesher_solids.h).
+  double tessellationTolerance = 0.0;
 
-  static MeshingLimits from(const RadiositySettings& s) { return {s.maxElementArea, s.maxElementEdge}; }
+  static MeshingLimits from(const RadiositySettings& s) {
+    return {s.maxElementArea, s.maxElementEdge, s.tessellationTolerance};
+  }
 };
 
 /// The grid counts that bring a patch within the limits. Quads: edge lengths
@@ -74,8 +90,8 @@ struct GridCounts {
 GridCounts quadGridCounts(const std::array<DVec3, 4>& corners, const MeshingLimits& limits);
 std::uint32_t triangleGridCount(const std::array<DVec3, 3>& corners, const MeshingLimits& limits);
 
-/// Meshes every polygon and mesh triangle of the scene. Analytic shapes are
-/// skipped with one counted warning (their tessellation is another module's).
+/// Meshes every polygon and mesh triangle of the scene, then its analytic
+/// shapes and CSG solids (mesher_solids.h; planes skipped with a warning).
 RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics);
 
 /// Appends one polygon as a patch; exposed so tests can build meshes without a Scene.

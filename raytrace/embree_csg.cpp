@@ -1,75 +1,35 @@
 #include "raytrace/embree_csg.h"
 
-#include <embree3/rtcore.h>
-
 #include "csg/csg_intersect.h"
 #include "raytrace/embree_scene.h"
+#include "raytrace/embree_user_geometry.h"
 #include "raytrace/float_error.h"
 
 namespace penumbra {
 
-namespace {
-
-void csgBoundsCallback(const RTCBoundsFunctionArguments* args) {
-  const auto* csg = static_cast<const EmbreeCsg*>(args->geometryUserPtr);
-  const Bounds3& b = csg->worldBounds[args->primID];
-  RTCBounds* out = args->bounds_o;
-  out->lower_x = b.lower.x;
-  out->lower_y = b.lower.y;
-  out->lower_z = b.lower.z;
-  out->upper_x = b.upper.x;
-  out->upper_y = b.upper.y;
-  out->upper_z = b.upper.z;
+bool EmbreeCsg::intersect(unsigned tree, const Ray& ray, UserGeometryHit& out) const {
+  const CsgSolid& solid = solids[tree];
+  CsgHit hit;
+  if (!intersectCsg(solid, ray, hit)) return false;
+  out.t = hit.t;
+  out.ng = csgNormal(solid, csgSurface(solid, ray, hit));
+  out.u = float(hit.leaf);
+  out.v = hit.flipped ? 1.0f : 0.0f;
+  return true;
 }
 
-Ray laneRay(RTCRayN* rays, unsigned n, unsigned lane) {
-  return {Vec3(RTCRayN_org_x(rays, n, lane), RTCRayN_org_y(rays, n, lane), RTCRayN_org_z(rays, n, lane)),
-          RTCRayN_tnear(rays, n, lane),
-          Vec3(RTCRayN_dir_x(rays, n, lane), RTCRayN_dir_y(rays, n, lane), RTCRayN_dir_z(rays, n, lane)),
-          RTCRayN_tfar(rays, n, lane)};
+bool EmbreeCsg::occluded(unsigned tree, const Ray& ray) const {
+  CsgHit hit;
+  return intersectCsg(solids[tree], ray, hit);
 }
-
-void csgIntersectCallback(const RTCIntersectFunctionNArguments* args) {
-  const auto* csg = static_cast<const EmbreeCsg*>(args->geometryUserPtr);
-  const CsgSolid& solid = csg->solids[args->primID];
-  const unsigned n = args->N;
-  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
-  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
-  for (unsigned lane = 0; lane < n; ++lane) {
-    if (args->valid[lane] != -1) continue;
-    const Ray ray = laneRay(rays, n, lane);
-    CsgHit hit;
-    if (!intersectCsg(solid, ray, hit)) continue;
-    const Vec3 ng = csgNormal(solid, csgSurface(solid, ray, hit));
-    RTCRayN_tfar(rays, n, lane) = hit.t;
-    RTCHitN_Ng_x(hits, n, lane) = ng.x;
-    RTCHitN_Ng_y(hits, n, lane) = ng.y;
-    RTCHitN_Ng_z(hits, n, lane) = ng.z;
-    RTCHitN_u(hits, n, lane) = float(hit.leaf);
-    RTCHitN_v(hits, n, lane) = hit.flipped ? 1.0f : 0.0f;
-    RTCHitN_primID(hits, n, lane) = args->primID;
-    RTCHitN_geomID(hits, n, lane) = args->geomID;
-    RTCHitN_instID(hits, n, lane, 0) = args->context->instID[0];
-  }
-}
-
-void csgOccludedCallback(const RTCOccludedFunctionNArguments* args) {
-  const auto* csg = static_cast<const EmbreeCsg*>(args->geometryUserPtr);
-  const CsgSolid& solid = csg->solids[args->primID];
-  const unsigned n = args->N;
-  for (unsigned lane = 0; lane < n; ++lane) {
-    if (args->valid[lane] != -1) continue;
-    CsgHit hit;
-    if (intersectCsg(solid, laneRay(args->ray, n, lane), hit)) RTCRayN_tfar(args->ray, n, lane) = -kInfinity;
-  }
-}
-
-}  // namespace
 
 std::size_t EmbreeCsg::bytes() const {
   std::size_t total = solids.capacity() * sizeof(CsgSolid) + worldBounds.capacity() * sizeof(Bounds3);
-  for (const CsgSolid& s : solids)
-    total += s.leaves.capacity() * sizeof(CsgLeaf) + s.program.capacity() * sizeof(CsgInstruction);
+  for (const CsgSolid& s : solids) {
+    total += s.leaves.capacity() * sizeof(CsgLeaf) + s.program.capacity() * sizeof(CsgInstruction) +
+             s.meshes.capacity() * sizeof(CsgMeshLeaf);
+    for (const CsgMeshLeaf& m : s.meshes) total += m.bytes();
+  }
   return total;
 }
 
@@ -96,16 +56,7 @@ Result<std::unique_ptr<EmbreeCsg>> makeEmbreeCsg(const Scene& scene, const Bound
 }
 
 void attachEmbreeCsg(RTCDevice device, RTCScene scene, unsigned geometryId, const EmbreeCsg& csg) {
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(geometry, unsigned(csg.solids.size()));
-  auto* user = const_cast<EmbreeCsg*>(&csg);  // Embree's API is not const-correct; the callbacks only read
-  rtcSetGeometryUserData(geometry, user);
-  rtcSetGeometryBoundsFunction(geometry, &csgBoundsCallback, user);
-  rtcSetGeometryIntersectFunction(geometry, &csgIntersectCallback);
-  rtcSetGeometryOccludedFunction(geometry, &csgOccludedCallback);
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometryByID(scene, geometry, geometryId);
-  rtcReleaseGeometry(geometry);
+  attachUserGeometry(device, scene, geometryId, csg);
 }
 
 CsgShading csgShading(const EmbreeCsg& csg, const Ray& ray, std::uint32_t tree, float t, float u, float v) {
@@ -129,15 +80,8 @@ CsgShading csgShading(const EmbreeCsg& csg, const Ray& ray, std::uint32_t tree, 
 Status EmbreeScene::addCsgs() {
   const Scene& scene = *scene_;
   if (scene.csgs.empty()) return {};
-  // Trees left unbounded by a half-space get the stand-in addShapes() gives
-  // planes: a cube 1e5 times the size of the rest of the scene.
-  Bounds3 rest = scene.bounds();
-  if (isFinite(scene.camera.eye)) rest.extend(scene.camera.eye);
-  if (rest.empty()) rest = Bounds3(Vec3(-1.0f), Vec3(1.0f));
-  const float extent = std::max(maxComponent(rest.diagonal()), 1.0f);
-  const Bounds3 standIn(rest.center() - Vec3(1e5f * extent), rest.center() + Vec3(1e5f * extent));
-
-  Result<std::unique_ptr<EmbreeCsg>> csg = makeEmbreeCsg(scene, standIn);
+  // Trees left unbounded by a half-space get the stand-in addShapes() gives planes.
+  Result<std::unique_ptr<EmbreeCsg>> csg = makeEmbreeCsg(scene, unboundedStandIn(scene));
   if (!csg) return csg.error();
   csgs_ = std::move(csg).value();
   csgGeometry_ = std::uint32_t(topGeometries_.size());

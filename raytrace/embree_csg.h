@@ -20,11 +20,20 @@ typedef struct RTCSceneTy* RTCScene;
 
 namespace penumbra {
 
+struct UserGeometryHit;
+
+/// A user geometry in the sense of embree_user_geometry.h.
 struct EmbreeCsg {
   std::vector<CsgSolid> solids;      // parallel to Scene::csgs
   std::vector<Bounds3> worldBounds;  // finite stand-ins where a tree is unbounded
 
   std::size_t bytes() const;
+
+  unsigned primitiveCount() const { return unsigned(solids.size()); }
+  Bounds3 primitiveBounds(unsigned tree) const { return worldBounds[tree]; }
+  /// The hit's leaf and side go in u and v (see above).
+  bool intersect(unsigned tree, const Ray& ray, UserGeometryHit& hit) const;
+  bool occluded(unsigned tree, const Ray& ray) const;
 };
 
 /// Compiles every tree; fails naming the first that can not be evaluated.

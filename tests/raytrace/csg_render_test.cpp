@@ -3,6 +3,9 @@
 // so a speckle or a stray internal face shows as a pixel of the wrong colour.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "raytrace/csg_mesh_scenes.h"
 #include "raytrace/renderer.h"
 #include "raytrace/test_scenes.h"
 
@@ -64,6 +67,36 @@ TEST(CsgRender, SolidMinusItselfRendersNothing) {
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) brightest = std::max(brightest, maxComponent(image.at(x, y)));
   EXPECT_EQ(brightest, 0.0f);
+}
+
+TEST(CsgRender, MeshLeafDimpleShowsWhereItsRimIs) {
+  // A closed mesh as a CSG leaf (the dimpled mesh cube, csg_mesh_scenes.h):
+  // the dimple must show exactly inside the circle of its rim, computed by hand.
+  Scene scene = dimpledCube();
+  const CsgTree tree = scene.csgs.front();
+  scene.csgs.clear();
+  const Image image = renderFromAbove(tree, scene);
+  ASSERT_EQ(image.width, kSize);
+  // The view spans 2 * 50 * tan(0.65 deg) = 1.1346 units across 64 pixels, centred on x = z = 0.5.
+  const float span = 2.0f * 50.0f * std::tan(0.65f * 3.14159265f / 180.0f);
+  int wrong = 0, dimple = 0, top = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const float wx = 0.5f + ((x + 0.5f) / kSize - 0.5f) * span, wz = 0.5f + ((y + 0.5f) / kSize - 0.5f) * span;
+      if (wx < 0.02f || wx > 0.98f || wz < 0.02f || wz > 0.98f) continue;  // near the cube's outline
+      const float r = std::hypot(wx - 0.5f, wz - 0.5f);
+      const Rgb c = image.at(x, y);
+      if (r < kDimpleRadius - 0.02f) {
+        ++dimple;
+        wrong += c.y > 0.5f && c.x == 0.0f ? 0 : 1;
+      } else if (r > kDimpleRadius + 0.02f) {
+        ++top;
+        wrong += c.x > 0.5f && c.y == 0.0f ? 0 : 1;
+      }
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(dimple, 700);  // pi 0.28^2 / (span / 64)^2 = 784 pixels
+  EXPECT_GT(top, 1500);
 }
 
 }  // namespace

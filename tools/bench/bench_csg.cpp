@@ -3,7 +3,9 @@
 // the same sphere as a one-leaf CSG tree, a lens (two spheres intersected),
 // the box with a spherical cavity, and a chain of differences of growing
 // depth (a box minus 1, 2, 4, ... spheres, nested left-deep so each level
-// adds one leaf and one level). Rays: 4096 from random points on a sphere
+// adds one leaf and one level), and the box with a cavity again with the box
+// as a 12-triangle mesh leaf, and a sphere as a mesh leaf of ~2000 triangles
+// (csg/mesh_leaf.h: all crossings of the line through the leaf's BVH). Rays: 4096 from random points on a sphere
 // around the solid towards random points inside its box, about half hitting.
 //
 //   bench_csg [Google Benchmark flags], e.g. bench_csg --benchmark_min_time=0.5
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "csg/csg_intersect.h"
+#include "csg/csg_mesh.h"
 #include "engine/rng.h"
 
 namespace penumbra {
@@ -91,6 +94,32 @@ void BM_CsgBoxWithCavity(benchmark::State& state) {
   traceSolid(state, compiled(t));
 }
 BENCHMARK(BM_CsgBoxWithCavity);
+
+/// The cube [-1, 1]^3 as 12 triangles over 8 corners, counter-clockwise seen from outside.
+TriangleMesh cubeMesh() {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i) m.positions.push_back(Vec3((i & 1) ? 1.0f : -1.0f, (i & 2) ? 1.0f : -1.0f, (i & 4) ? 1.0f : -1.0f));
+  m.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3};
+  return m;
+}
+
+void BM_CsgMeshBoxWithCavity(benchmark::State& state) {
+  CsgTree t;
+  t.addOperation(CsgOp::Difference, {t.addMesh(cubeMesh(), {}, 0), t.addShape(Sphere{Vec3(0.0f), 0.7f}, {}, 0)});
+  traceSolid(state, compiled(t));
+}
+BENCHMARK(BM_CsgMeshBoxWithCavity);
+
+void BM_CsgMeshSphere(benchmark::State& state) {
+  CsgTree sphere;
+  sphere.addOperation(CsgOp::Union, {sphere.addShape(Sphere{Vec3(0.0f), 1.0f}, {}, 0)});
+  TriangleMesh mesh = std::move(csgMesh(sphere, 2e-3)).value();
+  state.counters["triangles"] = double(mesh.triangleCount());
+  CsgTree t;
+  t.addOperation(CsgOp::Union, {t.addMesh(std::move(mesh), {}, 0)});
+  traceSolid(state, compiled(t));
+}
+BENCHMARK(BM_CsgMeshSphere);
 
 /// A box minus `depth` small spheres along its diagonal, one difference per level.
 void BM_CsgDifferenceChain(benchmark::State& state) {
