@@ -17,6 +17,7 @@
 #include "engine/mesh.h"
 #include "engine/settings.h"
 #include "engine/shape.h"
+#include "engine/texture.h"
 #include "engine/transform.h"
 
 namespace penumbra {
@@ -56,6 +57,7 @@ struct Scene {
   RadiositySettings radiosity;
   std::vector<Material> materials;
   std::vector<std::string> materialNames;  // parallel to materials
+  std::vector<Texture> textures;           // Material::diffuseTexture indexes these; one per image file
   std::vector<TriangleMesh> meshes;
   std::vector<MeshInstance> meshInstances;
   std::vector<ShapeInstance> shapes;

@@ -5,6 +5,7 @@
 // transform; meshes go through MeshLibrary for instancing.
 #include <fmt/format.h>
 
+#include "engine/mesh_import.h"
 #include "engine/polygon_triangulate.h"
 #include "engine/scene_loader_csg.h"
 #include "engine/scene_loader_meshes.h"
@@ -43,6 +44,8 @@ class ObjectWalker {
                   const char* kind);
   Shape readShape(const ObjectReader& r, const std::string& type);
   void readCsg(const Node& node, const Context& context);
+  std::filesystem::path meshPath(const Node& fileNode) const;
+  TriangleMesh readCsgMesh(const ObjectReader& r);
 
   MaterialId resolveMaterial(const Node& node) {
     const std::string name = readString(node);
@@ -119,15 +122,9 @@ void ObjectWalker::readObject(const Node& node, const Context& context) {
     readPolygon(r, world, *material, name, type == "quad");
   } else if (type == "mesh") {
     const Node fileNode = r.require("file");
-    const std::string written = readString(fileNode);
-    if (written.empty()) fileNode.fail("the mesh file name is empty");
-    std::filesystem::path file = std::filesystem::path(written);
-    if (file.is_relative()) file = baseFolder_ / file;
-    std::error_code ec;
-    const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
     std::optional<bool> smooth;
     if (const auto s = r.get("smooth")) smooth = readBool(*s);
-    meshes_.add({ec ? file.lexically_normal() : canonical, written, smooth, world, *material, name, fileNode.where()});
+    meshes_.add({meshPath(fileNode), readString(fileNode), smooth, world, *material, name, fileNode.where()});
   } else {
     scene_.shapes.push_back({readShape(r, type), world, *material, name});
   }
@@ -241,8 +238,31 @@ Shape ObjectWalker::readShape(const ObjectReader& r, const std::string& type) {
 void ObjectWalker::readCsg(const Node& node, const Context& context) {
   CsgReadContext csg{context.worldFromParent, context.material,
                      [this](const Node& n) { return resolveMaterial(n); },
-                     [this](const ObjectReader& r, const std::string& type) { return readShape(r, type); }};
+                     [this](const ObjectReader& r, const std::string& type) { return readShape(r, type); },
+                     [this](const ObjectReader& r) { return readCsgMesh(r); }, &diagnostics_};
   scene_.csgs.push_back(readCsgTree(node, csg));
+}
+
+std::filesystem::path ObjectWalker::meshPath(const Node& fileNode) const {
+  const std::string written = readString(fileNode);
+  if (written.empty()) fileNode.fail("the mesh file name is empty");
+  std::filesystem::path file = std::filesystem::path(written);
+  if (file.is_relative()) file = baseFolder_ / file;
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
+  return ec ? file.lexically_normal() : canonical;
+}
+
+// A CSG leaf's mesh is its own copy, in the file's space: the tree holds
+// its leaves, and the leaf's transform stays on its node.
+TriangleMesh ObjectWalker::readCsgMesh(const ObjectReader& r) {
+  const Node fileNode = r.require("file");
+  MeshImportOptions options;
+  if (const auto s = r.get("smooth")) options.normals = readBool(*s) ? MeshNormals::Generate : MeshNormals::Flat;
+  options.displayName = readString(fileNode);
+  TriangleMesh mesh = importMesh(meshPath(fileNode), fileNode.where(), diagnostics_, options);
+  mesh.name = options.displayName;
+  return mesh;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Shading records of triangle hits, resolved after tracing from the hit's ids
 // and barycentrics. The analytic shapes' records are in embree_shapes.cpp.
+#include "engine/texture.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/float_error.h"
 
@@ -98,7 +99,7 @@ SurfaceHit EmbreeScene::polygonSurface(const Ray& ray, const RayHit& hit) const 
   // front of a polygon by its first three vertices, whatever the triangulation.
   s.ng = polygonNormals_[polygon];
   s.ns = s.ng;
-  s.uv = Vec2(b1, b2);
+  s.uv = polygonUv(scene_->polygons[polygon].vertices, s.p);
   s.t = hit.t;
   s.material = scene_->polygons[polygon].material;
   s.frontFace = glm::dot(ray.direction, s.ng) < 0.0f;

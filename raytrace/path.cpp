@@ -186,7 +186,7 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
     const Vec3 d = glm::normalize(ray.direction);
     const Vec3 wo = -d;
     Material local = m;
-    local.diffuse = m.diffuseAt(h.p, h.ng);
+    local.diffuse = m.diffuseAt(h.p, h.ng, h.uv, context.scene->textures);
 
     // Lobe choice by reflectance: diffuse, Phong, mirror, dielectric.
     const float pDiffuse = maxComponent(local.diffuse);

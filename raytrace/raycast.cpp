@@ -55,6 +55,7 @@ void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by
 
     Rgb radiance[16];
     ShadingPoint points[16];
+    Material locals[16];  // the material with its diffuse reflectance at the hit (textures, checker)
     bool shade[16];
     for (int i = 0; i < 16; ++i) {
       radiance[i] = Rgb(0.0f);
@@ -63,7 +64,9 @@ void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by
       const SurfaceHit h = embree.surface(rays[i], hits[i]);
       const Material& m = materials[h.material];
       if (h.frontFace && m.isEmissive()) radiance[i] += m.emission;  // area lights seen directly
-      points[i] = makeShadingPoint(h, rays[i], m);
+      locals[i] = m;
+      locals[i].diffuse = m.diffuseAt(h.p, h.ng, h.uv, context.scene->textures);
+      points[i] = makeShadingPoint(h, rays[i], locals[i]);
     }
     addDirectLighting16(context, points, shade, rngs, radiance, out.rays);
 

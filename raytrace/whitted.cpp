@@ -20,12 +20,15 @@
 // usual "transparent shadows" approximation. Light focused by glass
 // (caustics) is not found; the path tracer finds it.
 //
-// The tree is walked depth-first with an explicit fixed-size stack: no
+// Each tree is walked depth-first with an explicit fixed-size stack: no
 // recursion and no heap per ray. Each node carries the stack of media its ray
 // is inside (raytrace/media_stack.h), so nested dielectrics see the right
-// pair of indices. Camera rays go out in 16-ray packets as in raycast.cpp,
-// and so do the shadow rays of their hits (only blocked ones then walk their
-// crossings one by one); the rest of each tree is traced one ray at a time.
+// pair of indices. The 16 trees of a 4x4 pixel block are walked in lockstep:
+// every step pops one node from each lane's stack and traces those rays as
+// one 16-ray packet, then their shadow rays as one packet per light sample
+// (only blocked ones walk their crossings one by one). Each lane still visits
+// its nodes in its own depth-first order and draws its random numbers in
+// that order, so the image is the one a ray-at-a-time walk gives.
 #include <algorithm>
 
 #include "engine/rng.h"
@@ -78,22 +81,22 @@ class WhittedIntegrator final : public Integrator {
     int px[16], py[16];
     bool inside[16];
   };
+  /// The 16 lanes' ray trees: per lane a stack of nodes still to trace.
+  struct Trees {
+    TreeSlot stack[16][kMaxTreeDepth + 2];
+    int size[16];
+  };
   /// Traces sample `s` (of pattern `count`) for the active lanes and adds it to the film.
   void traceSamples(const RenderContext& context, const Block& block, const bool* active, std::uint32_t s,
                     std::uint32_t count, TileBuffer& out, Rgb* radiance, std::uint64_t* nodes) const;
-  /// The tree below a camera ray whose hit's shading record and local light
-  /// (for surfaces that have any; else null) the packet pass already found.
-  Rgb traceTree(const RenderContext& context, const Ray& primary, const RayHit& primaryHit,
-                const SurfaceHit& primarySurface, const Rgb* primaryLocal, Pcg32& rng, RayCounters& rays,
-                std::uint64_t& nodes) const;
-  /// localLight for 16 points at once, each light's shadow rays as one packet.
+  /// One lockstep step: shades node[i]'s hit for every lane with live[i],
+  /// adds its light to radiance[i] and pushes its children onto the lane's stack.
+  void shadeStep(const RenderContext& context, const TreeNode* node, const RayHit* hits, const bool* live,
+                 Pcg32* rngs, Rgb* radiance, Trees& trees, RayCounters& rays) const;
+  /// Local illumination of 16 points at once, each light's shadow rays as one packet.
   void localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active, Pcg32* rngs,
                     Rgb* sums, RayCounters& rays) const;
-  Rgb localLight(const RenderContext& context, const ShadingPoint& sp, Pcg32& rng, RayCounters& rays) const;
-  /// The fraction of light that crosses from `origin` to `target` (or to infinity along it).
-  Rgb transmittance(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
-                    RayCounters& rays) const;
-  /// The same for a ray already known to be blocked: walks its crossings.
+  /// The fraction of light that crosses a shadow ray already known to be blocked: walks its crossings.
   Rgb crossings(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
                 RayCounters& rays) const;
 
@@ -176,122 +179,130 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
   RayHit hits[16];
   context.embree->intersect16(rays, active, hits, Coherence::Coherent);
   out.rays.primary += std::uint64_t(lanes);
-  const std::vector<Material>& materials = context.scene->materials;
-  SurfaceHit surfaces[16];
-  Material locals[16];
-  ShadingPoint points[16];
-  bool lit[16];
+
+  // Trees is large but only its used slots are touched: no per-sample clearing.
+  Trees trees;
+  TreeNode node[16];
+  bool live[16];
   for (int i = 0; i < 16; ++i) {
-    lit[i] = false;
-    if (!active[i] || !hits[i].hit()) continue;
-    surfaces[i] = context.embree->surface(rays[i], hits[i]);
-    const Material& m = materials[surfaces[i].material];
-    if (!m.hasDiffuse() && !m.hasSpecular()) continue;
-    locals[i] = m;
-    locals[i].diffuse = m.diffuseAt(surfaces[i].p, surfaces[i].ng);
-    points[i] = makeShadingPoint(surfaces[i], rays[i], locals[i]);
-    lit[i] = true;
+    trees.size[i] = 0;
+    live[i] = active[i];
+    if (live[i]) node[i] = TreeNode{rays[i], Rgb(1.0f), 0, MediaStack{}};
   }
-  Rgb local[16];
-  localLight16(context, points, lit, rngs, local, out.rays);
-  for (int i = 0; i < 16; ++i) {
-    if (!active[i]) continue;
-    radiance[i] = traceTree(context, rays[i], hits[i], surfaces[i], lit[i] ? &local[i] : nullptr, rngs[i], out.rays,
-                            nodes[i]);
-    out.film.addSample(block.px[i], block.py[i], radiance[i], weights[i]);
+  Ray next[16];
+  for (bool first = true;; first = false) {
+    if (!first) {
+      int traced = 0;
+      for (int i = 0; i < 16; ++i) {
+        live[i] = trees.size[i] > 0;
+        if (!live[i]) continue;
+        node[i] = trees.stack[i][--trees.size[i]].node;
+        next[i] = node[i].ray;
+        ++traced;
+      }
+      if (traced == 0) break;
+      context.embree->intersect16(next, live, hits, Coherence::Incoherent);
+      out.rays.secondary += std::uint64_t(traced);
+    }
+    for (int i = 0; i < 16; ++i) nodes[i] += live[i] ? 1 : 0;
+    shadeStep(context, node, hits, live, rngs, radiance, trees, out.rays);
   }
+  for (int i = 0; i < 16; ++i)
+    if (active[i]) out.film.addSample(block.px[i], block.py[i], radiance[i], weights[i]);
 }
 
-Rgb WhittedIntegrator::traceTree(const RenderContext& context, const Ray& primary, const RayHit& primaryHit,
-                                 const SurfaceHit& primarySurface, const Rgb* primaryLocal, Pcg32& rng,
-                                 RayCounters& rays, std::uint64_t& nodes) const {
+void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* node, const RayHit* hits,
+                                  const bool* live, Pcg32* rngs, Rgb* radiance, Trees& trees,
+                                  RayCounters& rays) const {
   const EmbreeScene& embree = *context.embree;
   const std::vector<Material>& materials = context.scene->materials;
   const RenderSettings& settings = context.settings;
   const int maxDepth = std::min(settings.maxDepth, kMaxTreeDepth);
 
-  TreeSlot stack[kMaxTreeDepth + 2];
-  int size = 0;
-  stack[size++].node = TreeNode{primary, Rgb(1.0f), 0, MediaStack{}};
-  Rgb radiance(0.0f);
-  bool first = true;
-
-  // Children are pushed only when both rules let them through; cuts are counted once per branch.
-  auto push = [&](const Ray& ray, const Rgb& weight, int depth, const MediaStack& media) {
-    if (maxComponent(weight) <= 0.0f) return;
-    if (depth > maxDepth) {
-      ++rays.cutByDepth;
-      return;
+  SurfaceHit surfaces[16];
+  Material locals[16];
+  ShadingPoint points[16];
+  Rgb weights[16];
+  bool hit[16], lit[16];
+  for (int i = 0; i < 16; ++i) {
+    hit[i] = live[i] && hits[i].hit();  // the background is black
+    lit[i] = false;
+    if (!hit[i]) continue;
+    const TreeNode& n = node[i];
+    const SurfaceHit& h = surfaces[i] = embree.surface(n.ray, hits[i]);
+    const Material& m = materials[h.material];
+    weights[i] = n.weight;
+    const Rgb sigma = n.media.absorption();
+    if (maxComponent(sigma) > 0.0f) {
+      const float distance = h.t * glm::length(n.ray.direction);
+      weights[i] *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
     }
-    if (maxComponent(weight) < settings.minWeight) {
-      ++rays.cutByWeight;
-      return;
-    }
-    stack[size++].node = TreeNode{ray, weight, depth, media};
-  };
+    if (h.frontFace && m.isEmissive()) radiance[i] += weights[i] * m.emission;
+    if (!m.hasDiffuse() && !m.hasSpecular()) continue;
+    locals[i] = m;
+    locals[i].diffuse = m.diffuseAt(h.p, h.ng, h.uv, context.scene->textures);
+    points[i] = makeShadingPoint(h, n.ray, locals[i]);
+    lit[i] = true;
+  }
+  Rgb direct[16];
+  localLight16(context, points, lit, rngs, direct, rays);
 
-  while (size > 0) {
-    const TreeNode node = stack[--size].node;
-    RayHit hit;
-    if (first) {
-      hit = primaryHit;
-      first = false;
-    } else {
-      embree.intersect(node.ray, hit);
-      ++rays.secondary;
-    }
-    ++nodes;
-    if (!hit.hit()) continue;  // the background is black
-
-    const bool isPrimary = node.depth == 0;
-    const SurfaceHit h = isPrimary ? primarySurface : embree.surface(node.ray, hit);
+  for (int i = 0; i < 16; ++i) {
+    if (!hit[i]) continue;
+    const TreeNode& n = node[i];
+    const SurfaceHit& h = surfaces[i];
     const std::uint32_t materialId = h.material;
     const Material& m = materials[materialId];
-    Rgb weight = node.weight;
-    const Rgb sigma = node.media.absorption();
-    if (maxComponent(sigma) > 0.0f) {
-      const float distance = h.t * glm::length(node.ray.direction);
-      weight *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
-    }
-    if (h.frontFace && m.isEmissive()) radiance += weight * m.emission;
-
-    ShadingPoint sp = makeShadingPoint(h, node.ray, m);
-    if (m.hasDiffuse() || m.hasSpecular()) {
-      Material local = m;
-      local.diffuse = m.diffuseAt(h.p, h.ng);
-      sp.material = &local;
-      const Rgb direct = isPrimary ? (primaryLocal ? *primaryLocal : Rgb(0.0f)) : localLight(context, sp, rng, rays);
-      radiance += weight * (direct + settings.ambient * local.diffuse);
-      sp.material = &m;
+    const Rgb weight = weights[i];
+    if (lit[i]) {
+      const Rgb ambient =
+          context.indirectDiffuse ? context.indirectDiffuse->incidentRadiance(h) : Rgb(settings.ambient);
+      radiance[i] += weight * (direct[i] + ambient * locals[i].diffuse);
     }
 
-    const Vec3 d = glm::normalize(node.ray.direction);
+    // Children are pushed only when both rules let them through; cuts are counted once per branch.
+    TreeSlot* stack = trees.stack[i];
+    int& size = trees.size[i];
+    auto push = [&](const Ray& ray, const Rgb& w, int depth, const MediaStack& media) {
+      if (maxComponent(w) <= 0.0f) return;
+      if (depth > maxDepth) {
+        ++rays.cutByDepth;
+        return;
+      }
+      if (maxComponent(w) < settings.minWeight) {
+        ++rays.cutByWeight;
+        return;
+      }
+      stack[size++].node = TreeNode{ray, w, depth, media};
+    };
+    const float side = h.frontFace ? 1.0f : -1.0f;
+    const Vec3 n_s = side * h.ns, n_g = side * h.ng;  // on the viewer's side, as makeShadingPoint orients them
+    const Vec3 d = glm::normalize(n.ray.direction);
     const Vec3 ngFront = h.ng;  // offsetRayOrigin chooses the side from the direction
     Rgb reflectWeight = weight * m.mirror;
     if (m.hasTransmission()) {
       const bool entering = h.frontFace;
-      const float etaI = node.media.iorHere(m.ior, entering);
-      const float etaT = node.media.iorBeyond(materialId, m.ior, entering);
-      const float cosI = glm::clamp(-glm::dot(d, sp.n), 0.0f, 1.0f);
+      const float etaI = n.media.iorHere(m.ior, entering);
+      const float etaT = n.media.iorBeyond(materialId, m.ior, entering);
+      const float cosI = glm::clamp(-glm::dot(d, n_s), 0.0f, 1.0f);
       Vec3 t;
       float f = 1.0f;
-      if (refractDirection(d, sp.n, etaI, etaT, t)) {
+      if (refractDirection(d, n_s, etaI, etaT, t)) {
         f = fresnelReflectance(fresnel_, cosI, etaI, etaT);
-        MediaStack inside = node.media;
+        MediaStack inside = n.media;
         inside.cross(Medium{materialId, m.ior, m.absorption}, entering);
         const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, t);
-        push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), node.depth + 1, inside);
+        push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), n.depth + 1, inside);
       }
       reflectWeight += weight * f;
     }
     if (maxComponent(reflectWeight) > 0.0f) {
-      Vec3 r = reflectDirection(d, sp.n);
-      if (glm::dot(r, sp.ng) <= 0.0f) r = reflectDirection(d, sp.ng);  // a shading normal tipped it under the surface
+      Vec3 r = reflectDirection(d, n_s);
+      if (glm::dot(r, n_g) <= 0.0f) r = reflectDirection(d, n_g);  // a shading normal tipped it under the surface
       const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, r);
-      push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, node.depth + 1, node.media);
+      push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, n.depth + 1, n.media);
     }
   }
-  return radiance;
 }
 
 /// f cos(theta) for light arriving along wi; zero from below either normal.
@@ -299,47 +310,6 @@ Rgb reflected(const ShadingPoint& sp, const Vec3& wi) {
   const float cosShading = glm::dot(sp.n, wi);
   if (cosShading <= 0.0f || glm::dot(sp.ng, wi) <= 0.0f) return Rgb(0.0f);
   return phongBrdf(*sp.material, sp.n, sp.wo, wi) * cosShading;
-}
-
-Rgb WhittedIntegrator::localLight(const RenderContext& context, const ShadingPoint& sp, Pcg32& rng,
-                                  RayCounters& rays) const {
-  const Lights& lights = context.scene->lights;
-  Rgb sum(0.0f);
-  auto towards = [&](const Vec3& wi, const Vec3& target, bool towardsPoint, const Rgb& c) {
-    if (maxComponent(c) <= 0.0f) return;
-    const Vec3 origin = offsetRayOrigin(sp.p, sp.pError, sp.ng, wi);
-    sum += c * transmittance(context, origin, towardsPoint ? target : wi, towardsPoint, rays);
-  };
-  for (const PointLight& light : lights.points) {
-    const Vec3 toLight = light.position - sp.p;
-    const float d2 = glm::dot(toLight, toLight);
-    const Vec3 wi = toLight / std::sqrt(d2);
-    towards(wi, light.position, true, reflected(sp, wi) * light.intensity / d2);
-  }
-  for (const SpotLight& light : lights.spots) {
-    const Vec3 toLight = light.position - sp.p;
-    const float d2 = glm::dot(toLight, toLight);
-    const Vec3 wi = toLight / std::sqrt(d2);
-    const float falloff = spotFalloff(light, glm::dot(light.direction, -wi));
-    if (falloff > 0.0f) towards(wi, light.position, true, reflected(sp, wi) * light.intensity * (falloff / d2));
-  }
-  for (const DirectionalLight& light : lights.directionals)
-    towards(-light.direction, Vec3(0.0f), false, reflected(sp, -light.direction) * light.irradiance);
-
-  const AreaLights& areaLights = *context.areaLights;
-  const int samples = context.settings.lightSamples;
-  if (areaLights.empty() || samples <= 0) return sum;
-  const float perSample = 1.0f / float(samples);
-  for (int k = 0; k < samples; ++k) {
-    const float uSelect = rng.nextFloat();
-    const float ux = rng.nextFloat();
-    const float uy = rng.nextFloat();
-    AreaLightSample ls;
-    if (!areaLights.sample(sp.p, uSelect, Vec2(ux, uy), ls)) continue;
-    const Vec3 wi = glm::normalize(ls.p - sp.p);
-    towards(wi, ls.p, true, reflected(sp, wi) * ls.radiance * (perSample / ls.pdf));
-  }
-  return sum;
 }
 
 void WhittedIntegrator::localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active,
@@ -423,19 +393,6 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
     }
     resolve();
   }
-}
-
-Rgb WhittedIntegrator::transmittance(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,
-                                     RayCounters& rays) const {
-  const EmbreeScene& embree = *context.embree;
-  auto rayFrom = [&](const Vec3& o) {
-    return towardsPoint ? Ray{o, 0.0f, target - o, 1.0f - kShadowEpsilon} : Ray{o, 0.0f, target, kInfinity};
-  };
-  // Most shadow rays see nothing at all: one occlusion query settles those,
-  // and only blocked ones walk their crossings with closest-hit queries.
-  ++rays.shadow;
-  if (!embree.occluded(rayFrom(origin))) return Rgb(1.0f);
-  return crossings(context, origin, target, towardsPoint, rays);
 }
 
 Rgb WhittedIntegrator::crossings(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,

@@ -370,10 +370,10 @@ TEST(SceneLoaderErrors, UnknownIntegrator) {
   expectErrorAt(json, "\"pathtracer\"", {"render.integrator", "unknown value"});
 }
 
-TEST(SceneLoaderErrors, TextureIsReserved) {
+TEST(SceneLoaderErrors, MissingTextureFile) {
   const std::string json = "{\"format\": \"penumbra/1\",\n\"camera\": {\"eye\": [0, 0, 5], \"look_at\": [0, 0, 0]},\n"
                            "\"materials\": {\"wood\": {\"texture\": \"wood.png\"}}}";
-  expectErrorAt(json, "\"texture\"", {"reserved", "not support"});
+  expectErrorAt(json, "\"wood.png\"", {"materials.wood.texture", "texture wood.png", "no such file"});
 }
 
 TEST(SceneLoaderErrors, ObjectsMustBeAnArray) {

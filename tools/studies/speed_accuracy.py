@@ -9,6 +9,8 @@ PNG plot (render time against RMSE and relative L2).
 
   tools/studies/speed_accuracy.py --penumbra build/tools/penumbra           # 512x512, long
   tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --quick   # 128x128, about a minute on 2 cores
+  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --size 256 --reference-spp 2048 \
+      --out bench/speed_accuracy_256   # every setting of the full study at 256x256, some 10 minutes on 2 cores
 
 Needs Debian's python3-matplotlib (tools/install-deps.sh installs it), which brings numpy;
 run it with /usr/bin/python3 (the shebang) where another python3 comes first on PATH.
@@ -51,11 +53,13 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--quick", action="store_true", help="128x128, fewer settings, a 1024-spp reference")
     parser.add_argument("--reference-spp", type=int, default=None)
+    parser.add_argument("--size", type=int, default=None,
+                        help="image side in pixels (default 512, or 128 with --quick); the full settings otherwise")
     parser.add_argument("--out", default=os.path.join(root, "bench", "speed_accuracy"),
                         help="prefix of the .csv, .md and .png written")
     args = parser.parse_args()
 
-    size = 128 if args.quick else 512
+    size = args.size or (128 if args.quick else 512)
     depths = [1, 2, 4, 8, 16] if args.quick else list(range(1, 17))
     weights = [0.0, 0.01, 0.1] if args.quick else [0.0, 0.001, 0.01, 0.05, 0.1]
     spps = [1, 4, 16, 64] if args.quick else [1, 4, 16, 64, 256, 1024]
