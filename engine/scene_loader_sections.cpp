@@ -131,10 +131,13 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {
   const ObjectReader r(node, "radiosity",
-                       {"max_element_area", "max_element_edge", "form_factors", "hemicube_resolution",
-                        "raycast_samples", "solver", "tolerance", "max_iterations"});
+                       {"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",
+                        "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold",
+                        "adaptive_passes", "max_elements"});
   if (const auto n = r.get("max_element_area")) s.maxElementArea = nonNegativeFloat(*n, "max_element_area");
   if (const auto n = r.get("max_element_edge")) s.maxElementEdge = nonNegativeFloat(*n, "max_element_edge");
+  if (const auto n = r.get("tessellation_tolerance"))
+    s.tessellationTolerance = nonNegativeFloat(*n, "tessellation_tolerance");
   if (const auto n = r.get("form_factors")) s.formFactors = readChoice(*n, {"hemicube", "raycast", "analytic"});
   if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readInteger(*n, 1, 16384));
   if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readInteger(*n, 1, 1 << 20));
@@ -146,6 +149,9 @@ void readRadiositySettings(const Node& node, RadiositySettings& s) {
               "it is the relative residual at which the solver stops, e.g. 1e-4");
   }
   if (const auto n = r.get("max_iterations")) s.maxIterations = int(readInteger(*n, 1, kIntMax));
+  if (const auto n = r.get("adaptive_threshold")) s.adaptiveThreshold = nonNegativeFloat(*n, "adaptive_threshold");
+  if (const auto n = r.get("adaptive_passes")) s.adaptivePasses = int(readInteger(*n, 0, 64));
+  if (const auto n = r.get("max_elements")) s.maxElements = int(readInteger(*n, 1, kIntMax));
 }
 
 void readLights(const Node& node, Lights& lights) {

@@ -27,12 +27,20 @@ struct RenderSettings {
 struct RadiositySettings {
   double maxElementArea = 0.0;   // scene units^2; 0 means "no subdivision by area"
   double maxElementEdge = 0.0;   // scene units; 0 means "no subdivision by edge length"
+  double tessellationTolerance = 0.0;  // scene units, facets of curved solids; 0: relative (radiosity/mesher_solids.h)
   std::string formFactors = "hemicube";  // hemicube | raycast | analytic
   int hemicubeResolution = 256;  // pixels along the top face's edge
   int raycastSamples = 16;       // sample pairs per element pair
   std::string solver = "jacobi";  // jacobi | gauss-seidel | southwell
   double tolerance = 1e-4;       // relative residual at which to stop
   int maxIterations = 1000;
+  // Adaptive subdivision (radiosity/adaptive.h): after a solve, elements whose
+  // radiosity differs from a neighbour's by more than adaptiveThreshold times
+  // the scene's mean reflected radiosity are split in four and the system
+  // solved again, for at most adaptivePasses passes and maxElements elements.
+  double adaptiveThreshold = 0.0;  // 0 means "no adaptive subdivision"
+  int adaptivePasses = 3;
+  int maxElements = 20000;
 };
 
 }  // namespace penumbra

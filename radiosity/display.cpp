@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 
+#include "radiosity/adaptive.h"
 #include "radiosity/zbuffer.h"
 
 namespace penumbra {
@@ -36,7 +37,24 @@ std::vector<DVec3> vertexRadiosity(const RadiosityMesh& mesh, std::span<const DV
   }
   for (std::size_t v = 0; v < sum.size(); ++v)
     if (weight[v] > 0.0) sum[v] /= weight[v];
+  snapHangingVertices(mesh, sum);
   return sum;
+}
+
+DVec3 interpolateInElement(const RadiosityMesh& mesh, std::size_t element, const DVec3& p,
+                           std::span<const DVec3> vertexB) {
+  const Element& el = mesh.elements[element];
+  const DVec3& a = mesh.corner(el, 0);
+  if (el.vertexCount == 3)
+    return interpolate(p, a, mesh.corner(el, 1), mesh.corner(el, 2), vertexB[el.vertices[0]], vertexB[el.vertices[1]],
+                       vertexB[el.vertices[2]]);
+  const DVec3& c = mesh.corner(el, 2);
+  const bool first = glm::dot(glm::cross(c - a, p - a), el.normal) <= 0.0;
+  const std::uint32_t k = first ? 1 : 3;
+  return first ? interpolate(p, a, mesh.corner(el, k), c, vertexB[el.vertices[0]], vertexB[el.vertices[k]],
+                             vertexB[el.vertices[2]])
+               : interpolate(p, a, c, mesh.corner(el, k), vertexB[el.vertices[0]], vertexB[el.vertices[2]],
+                             vertexB[el.vertices[k]]);
 }
 
 Image renderRadiosityImage(const RadiosityMesh& mesh, std::span<const DVec3> vertexB, const Camera& camera,
@@ -83,23 +101,7 @@ Image renderRadiosityImage(const RadiosityMesh& mesh, std::span<const DVec3> ver
             const double v = frustum.bottom + (zy + 0.5) * (frustum.top - frustum.bottom) / height;
             const DVec3 dir = u * right + v * up - back;
             const double t = glm::dot(el.centroid - eye, el.normal) / glm::dot(dir, el.normal);
-            const DVec3 p = eye + t * dir;
-            const DVec3& a = mesh.corner(el, 0);
-            DVec3 value;
-            if (el.vertexCount == 3) {
-              value = interpolate(p, a, mesh.corner(el, 1), mesh.corner(el, 2), vertexB[el.vertices[0]],
-                                  vertexB[el.vertices[1]], vertexB[el.vertices[2]]);
-            } else {
-              // A quad as two triangles split along v0-v2.
-              const DVec3& c = mesh.corner(el, 2);
-              const bool first = glm::dot(glm::cross(c - a, p - a), el.normal) <= 0.0;
-              const std::uint32_t k = first ? 1 : 3;
-              value = first ? interpolate(p, a, mesh.corner(el, k), c, vertexB[el.vertices[0]],
-                                          vertexB[el.vertices[k]], vertexB[el.vertices[2]])
-                            : interpolate(p, a, c, mesh.corner(el, k), vertexB[el.vertices[0]],
-                                          vertexB[el.vertices[2]], vertexB[el.vertices[k]]);
-            }
-            radiance += value;
+            radiance += interpolateInElement(mesh, id, eye + t * dir, vertexB);
           }
         image.at(x, row) = Rgb(radiance * scale);
       }

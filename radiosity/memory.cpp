@@ -48,8 +48,15 @@ double measureReadBandwidth(std::size_t bytes) {
     const double sum = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, buffer.size(), 1 << 16), 0.0,
         [&](const tbb::blocked_range<std::size_t>& r, double acc) {
-          float local = 0.0f;
-          for (std::size_t k = r.begin(); k != r.end(); ++k) local += buffer[k];
+          // Sixteen independent float sums: one add chain would time the adds'
+          // latency (about 4 bytes per 4 cycles), not the memory.
+          float lane[16] = {};
+          std::size_t k = r.begin();
+          for (; k + 16 <= r.end(); k += 16)
+            for (int l = 0; l < 16; ++l) lane[l] += buffer[k + l];
+          for (; k != r.end(); ++k) lane[0] += buffer[k];
+          double local = 0.0;
+          for (const float v : lane) local += v;
           return acc + local;
         },
         [](double a, double b) { return a + b; });

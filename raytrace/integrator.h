@@ -24,6 +24,19 @@ namespace penumbra {
 class EmbreeScene;
 class AreaLights;
 class Filter;
+struct SurfaceHit;
+
+/// Diffuse light that reaches a surface from other surfaces rather than
+/// straight from the lights: the two-pass hybrid's first pass (a radiosity
+/// solution, radiosity/render_integrators.h) supplies it, and the Whitted
+/// tracer adds it in place of its constant ambient term.
+class IndirectDiffuse {
+ public:
+  virtual ~IndirectDiffuse() = default;
+  /// Indirect irradiance at the hit over pi (W sr^-1 m^-2): times the diffuse
+  /// reflectance it is the outgoing radiance, as the ambient radiance is.
+  virtual Rgb incidentRadiance(const SurfaceHit& hit) const = 0;
+};
 
 /// Everything a render shares across its tiles; read-only while tiles run.
 struct RenderContext {
@@ -34,6 +47,8 @@ struct RenderContext {
   const Filter* filter;
   RenderSettings settings;
   std::uint32_t samplesPerPixel;  // settings.spp rounded up to a square
+  /// Set by the hybrid integrator for the Whitted tracer it wraps; null otherwise.
+  const IndirectDiffuse* indirectDiffuse = nullptr;
 };
 
 struct TileContext {

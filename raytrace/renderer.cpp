@@ -66,7 +66,8 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
   if (Status s = checkSettings(scene, settings); !s) return Error{s.message()};
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
-  Result<std::unique_ptr<Integrator>> made = makeIntegrator(settings.integrator);
+  Result<std::unique_ptr<Integrator>> made =
+      options.integratorFactory ? options.integratorFactory(settings.integrator) : makeIntegrator(settings.integrator);
   if (!made) return made.error();
   Integrator& integrator = *made.value();
 

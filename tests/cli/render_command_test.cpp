@@ -71,6 +71,25 @@ TEST(RenderCommand, SameSeedSameImageWithOneAndTwoThreads) {
   for (std::size_t i = 0; i < a->pixels.size(); ++i) ASSERT_EQ(a->pixels[i], b->pixels[i]) << "pixel " << i;
 }
 
+TEST(RenderCommand, DeviceCudaRendersOrSaysToUseTheCpu) {
+  TempDir dir("cuda");
+  const auto out = dir / "cornell.pfm";
+  const auto stats = dir / "stats.json";
+  CliResult r = runCli("render " + sourcePath("scenes/cornell-box.json") + " -o " + out.string() +
+                       " --spp 1 --device cuda -q --stats " + stats.string());
+  if (r.exitCode != 0) {  // no GPU or no CUDA build: one message, and nothing written
+    EXPECT_NE(r.output.find("--device cpu"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    return;
+  }
+  std::ifstream in(stats);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NE(j["device"].get<std::string>(), "cpu");
+  EXPECT_EQ(j["rays"]["primary"].get<double>(), 512.0 * 512.0);
+  EXPECT_GT(j["gpu"]["kernel_ms"]["trace_primary"].get<double>(), 0.0);
+  EXPECT_TRUE(readImage(out).ok());
+}
+
 TEST(RenderCommand, MissingSceneFileFailsWithItsName) {
   CliResult r = runCli("render /nonexistent/scene.json -o /tmp/x.png");
   EXPECT_NE(r.exitCode, 0);

@@ -95,7 +95,8 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
            "lens_radius": 0.1, "focus_distance": 2.5},
 "render": {"spp": 64, "max_depth": 3, "seed": 42, "integrator": "path", "min_weight": 0.01, "light_samples": 4,
            "filter": {"type": "mitchell", "radius": 2}, "exposure": -1.5, "tone_map": "aces"},
-"radiosity": {"max_element_area": 100, "max_element_edge": 5, "form_factors": "raycast", "hemicube_resolution": 128,
+"radiosity": {"max_element_area": 100, "max_element_edge": 5, "tessellation_tolerance": 0.25, "form_factors": "raycast",
+              "hemicube_resolution": 128,
               "raycast_samples": 32, "solver": "southwell", "tolerance": 1e-3, "max_iterations": 50}})";
   Diagnostics d;
   const Scene s = load(json, d);
@@ -118,6 +119,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
   EXPECT_EQ(s.render.toneMap, "aces");
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementArea, 100.0);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementEdge, 5.0);
+  EXPECT_DOUBLE_EQ(s.radiosity.tessellationTolerance, 0.25);
   EXPECT_EQ(s.radiosity.formFactors, "raycast");
   EXPECT_EQ(s.radiosity.hemicubeResolution, 128);
   EXPECT_EQ(s.radiosity.raycastSamples, 32);
@@ -493,8 +495,10 @@ TEST(SceneLoader, SchemaListsTheLoadersKeys) {
                                                            "light_samples", "filter", "exposure", "tone_map",
                                                            "ambient", "fresnel", "adaptive"}));
   EXPECT_EQ(keysOf(defs["radiosity"]),
-            (std::set<std::string>{"max_element_area", "max_element_edge", "form_factors", "hemicube_resolution",
-                                   "raycast_samples", "solver", "tolerance", "max_iterations"}));
+            (std::set<std::string>{"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors",
+                                   "hemicube_resolution",
+                                   "raycast_samples", "solver", "tolerance", "max_iterations",
+                                   "adaptive_threshold", "adaptive_passes", "max_elements"}));
   EXPECT_EQ(keysOf(defs["material"]), (std::set<std::string>{"diffuse", "emission", "specular", "shininess", "mirror",
                                                              "transmission", "ior", "absorption", "texture",
                                                              "checker"}));

@@ -6,11 +6,13 @@
 #include <optional>
 #include <string>
 
+#include "cuda/wavefront.h"
 #include "engine/atomic_file.h"
 #include "engine/diagnostics.h"
 #include "engine/image_io.h"
 #include "engine/progress.h"
 #include "engine/scene_loader.h"
+#include "radiosity/render_integrators.h"
 #include "raytrace/renderer.h"
 #include "tools/penumbra/commands.h"
 
@@ -60,18 +62,27 @@ int runRender(const RenderArgs& a) {
   if (!loaded) return reportError(loaded.error().message);
   Scene& scene = loaded.value();
 
-  if (a.device == "cuda")
-    return reportError("--device cuda: the GPU renderer is not part of this build yet; use --device cpu");
-
   RenderOptions options;
   options.settings = scene.render;
   applyOverrides(a, options.settings);
   options.threads = a.threads;
   options.showProgress = !a.quiet && Progress::stderrIsTerminal();
+  options.integratorFactory = radiosityIntegratorFactory();  // adds radiosity and hybrid
 
-  Result<RenderOutput> rendered = render(scene, options);
-  if (!rendered) return reportError(rendered.error().message);
-  RenderOutput& out = rendered.value();
+  RenderOutput out;
+  if (a.device == "cuda") {
+    // The wavefront renderer (cuda/wavefront.h). No device, a build without
+    // CUDA or a scene it does not render yet is one message naming --device cpu.
+    Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(scene, options.settings);
+    if (!rendered) return reportError(rendered.error().message);
+    out.image = std::move(rendered.value().image);
+    out.stats = std::move(rendered.value().stats);
+  } else {
+    Result<RenderOutput> rendered = render(scene, options);
+    if (!rendered) return reportError(rendered.error().message);
+    out = std::move(rendered.value());
+    out.stats.set("device", std::string("cpu"));
+  }
 
   ImageMetadata meta;
   meta.spp = options.settings.spp;
@@ -87,7 +98,6 @@ int runRender(const RenderArgs& a) {
 
   out.stats.set("scene.file", a.scene);
   out.stats.set("output.file", a.output);
-  out.stats.set("device", std::string("cpu"));
   if (!a.statsFile.empty()) {
     if (Status s = writeTextAtomically(a.statsFile, out.stats.toJson()); !s) return reportError(s.message());
   }
@@ -105,7 +115,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output,
                   "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, .pfm")
       ->required();
-  cmd->add_option("--integrator", args->integrator, "raycast, whitted or path (more with later modules)");
+  cmd->add_option("--integrator", args->integrator, "raycast, whitted, path, radiosity (the radiosity solution, B/pi) or hybrid (radiosity's indirect diffuse + Whitted)");
   cmd->add_option("--spp", args->spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--max-depth", args->maxDepth, "Bounces: 0 shows only what primary rays see")->check(CLI::Range(0, 1024));
   cmd->add_option("--min-weight", args->minWeight, "Ray-tree branches below this throughput are not traced")
