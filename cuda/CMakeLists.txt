@@ -4,11 +4,14 @@
 # and are built either way, so that CPU-only builds validate the GPU layout.
 set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/device_selection.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/hit_compare.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_reference.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ray_sets.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.cpp)
 if(PENUMBRA_HAVE_CUDA)
   file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda\\.cpp$")
@@ -16,7 +19,7 @@ if(PENUMBRA_HAVE_CUDA)
   add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
-  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt)
+  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
   # The smoke kernel is compared bit for bit with the same code on the host,
   # which never contracts a*b+c into one rounding; neither may the kernel.
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")

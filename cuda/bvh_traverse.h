@@ -121,6 +121,10 @@ PN_HOST_DEVICE inline bool slabTest(const PreparedRay& r, float loX, float hiX, 
 }
 
 /// Woop, Benthin & Wald's watertight ray/triangle test; on a hit in (tMin, tFar) sets t, u, v.
+/// With RejectNearOrigin, hits within pbrt-v4's rounding bound of t = 0 are
+/// misses (see below); off by default, so the test matches Embree's raw
+/// behaviour that the validation compares against.
+template <bool RejectNearOrigin = false>
 PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, const Float4& v1, const Float4& v2,
                                         float tFar, float& t, float& u, float& v) {
   const float a0 = v0.x - r.ox, a1 = v0.y - r.oy, a2 = v0.z - r.oz;
@@ -146,6 +150,25 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, 
   const float inv = 1.0f / det;
   const float hitT = tScaled * inv;
   if (!(hitT > r.tMin && hitT < tFar)) return false;
+  if constexpr (RejectNearOrigin) {
+    // pbrt-v4's bound on the rounding of t: a ray that starts exactly on the
+    // triangle's plane (a shadow ray leaving an axis-aligned wall, whose
+    // error bound and so its origin offset are zero) has t = 0 exactly, but
+    // the sheared sum above rounds to a tiny t of either sign; such hits are
+    // the surface the ray leaves. Embree's test computes that t exactly for
+    // axis-aligned planes and misses them; the wavefront renderer turns this
+    // on so that its shadow rays agree (cuda/wavefront_view.h).
+    const float maxZ = maxf(maxf(std::fabs(r.sz * akz), std::fabs(r.sz * bkz)), std::fabs(r.sz * ckz));
+    const float maxX = maxf(maxf(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
+    const float maxY = maxf(maxf(std::fabs(ay), std::fabs(by)), std::fabs(cy));
+    const float deltaZ = gammaBound(3) * maxZ;
+    const float deltaX = gammaBound(5) * (maxX + maxZ);
+    const float deltaY = gammaBound(5) * (maxY + maxZ);
+    const float deltaE = 2.0f * (gammaBound(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+    const float maxE = maxf(maxf(std::fabs(eu), std::fabs(ev)), std::fabs(ew));
+    const float deltaT = 3.0f * (gammaBound(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * std::fabs(inv);
+    if (hitT <= deltaT) return false;
+  }
   t = hitT;
   u = ev * inv;
   v = ew * inv;
@@ -158,8 +181,8 @@ inline constexpr int kTraversalStackSize = 64;
 
 /// Closest hit (AnyHit false) or the first hit found (AnyHit true) in
 /// (ray.tMin, ray.tMax). Returns whether anything was hit; hit is written
-/// either way (t = +inf, triangle = kNoHit on a miss).
-template <bool AnyHit>
+/// either way (t = +inf, triangle = kNoHit on a miss). RejectNearOrigin: see triangleTest.
+template <bool AnyHit, bool RejectNearOrigin = false>
 PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray& ray,
                                        GpuHit& hit) {
   constexpr std::int32_t kDone = 0x76543210;  // bottom of the stack; larger than any node index
@@ -196,7 +219,7 @@ PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangl
         const GpuTriangle& tri = triangles[i];
         const Float4 v0 = detail::load(tri.v0), v1 = detail::load(tri.v1), v2 = detail::load(tri.v2);
         float t, u, v;
-        if (detail::triangleTest(r, v0, v1, v2, tFar, t, u, v)) {
+        if (detail::triangleTest<RejectNearOrigin>(r, v0, v1, v2, tFar, t, u, v)) {
           tFar = t;
           hit = {t, std::uint32_t(detail::asInt(v0.w)), u, v};
           if constexpr (AnyHit) return true;

@@ -4,13 +4,16 @@
 #include <cuda_fp16.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <type_traits>
 
 #include "cuda/check.h"
 #include "cuda/device.h"
 #include "cuda/device_buffer.h"
+#include "cuda/nccl_loader.h"
 
 namespace penumbra::cuda {
 
@@ -70,24 +73,27 @@ struct Slice<__nv_bfloat16> {
   }
 };
 
-/// One Jacobi iteration for kRowsPerWarp rows per warp. b, emission and rho
-/// are channel-planar with stride ld. sums (when not null) receives
-/// ||bOut - bIn||^2 and ||bIn||^2 over the rows of this launch.
+/// One Jacobi iteration for kRowsPerWarp rows per warp, over the rows
+/// [rowBegin, rowEnd) of the system; f holds those rows only (row r at
+/// (r - rowBegin) * ld). b, emission and rho are whole and channel-planar with
+/// stride ld. sums (when not null) receives ||bOut - bIn||^2 and ||bIn||^2
+/// over the rows of this launch.
 template <class T>
 __global__ void __launch_bounds__(kWarpsPerBlock* kWarpSize)
-    jacobiIteration(const T* __restrict__ f, int n, std::size_t ld, float matrixScale, const float* __restrict__ bIn,
-                    float* __restrict__ bOut, const float* __restrict__ emission, const float* __restrict__ rho,
-                    double* sums) {
+    jacobiIteration(const T* __restrict__ f, int rowBegin, int rowEnd, std::size_t ld, float matrixScale,
+                    const float* __restrict__ bIn, float* __restrict__ bOut, const float* __restrict__ emission,
+                    const float* __restrict__ rho, double* sums) {
   constexpr int kVec = Slice<T>::kCount;
   const int lane = int(threadIdx.x) & (kWarpSize - 1);
   const int warp = int(blockIdx.x) * kWarpsPerBlock + int(threadIdx.x) / kWarpSize;
-  const int row0 = warp * kRowsPerWarp;
-  if (row0 >= n) return;
+  const int row0 = rowBegin + warp * kRowsPerWarp;
+  if (row0 >= rowEnd) return;
 
   float sum[kRowsPerWarp][3] = {};
   const T* rows[kRowsPerWarp];
 #pragma unroll
-  for (int r = 0; r < kRowsPerWarp; ++r) rows[r] = f + std::size_t(min(row0 + r, n - 1)) * ld;  // clamped rows are discarded
+  for (int r = 0; r < kRowsPerWarp; ++r)  // clamped rows are discarded
+    rows[r] = f + std::size_t(min(row0 + r, rowEnd - 1) - rowBegin) * ld;
 
 #pragma unroll 2
   for (std::size_t col = std::size_t(lane) * kVec; col < ld; col += std::size_t(kWarpSize) * kVec) {
@@ -129,7 +135,7 @@ __global__ void __launch_bounds__(kWarpsPerBlock* kWarpSize)
 #pragma unroll
       for (int cc = 0; cc < 3; ++cc)
         if (rr == r && cc == c) gathered = sum[rr][cc];
-    if (row < n) {
+    if (row < rowEnd) {
       const std::size_t i = std::size_t(c) * ld + std::size_t(row);
       const float next = emission[i] + rho[i] * (gathered * matrixScale);
       bOut[i] = next;
@@ -160,88 +166,271 @@ __global__ void convertMatrix(const float* __restrict__ in, T* __restrict__ out,
   }
 }
 
-/// F (and the vectors) on the device, padded to ld columns.
-struct DeviceSystem {
-  std::size_t n = 0, ld = 0;
+/// One GPU's share of the system: its block of rows of F and the whole of B,
+/// E and rho, padded to ld columns, with its own stream.
+struct Slot {
+  int device = 0;
+  int rowBegin = 0, rowEnd = 0;
+  cudaStream_t stream = nullptr;
+  cudaEvent_t computed = nullptr;  // recorded after this slot's kernel of the current iteration
   DeviceBuffer<float> matrixFloat;
   DeviceBuffer<__half> matrixHalf;
   DeviceBuffer<__nv_bfloat16> matrixBf16;
   DeviceBuffer<float> b[2], emission, rho;
   DeviceBuffer<double> sums;
+
+  Slot() = default;
+  Slot(const Slot&) = delete;
+  Slot& operator=(const Slot&) = delete;
+  ~Slot() {
+    // The buffers (destroyed after this body) and the stream belong to `device`.
+    CUDA_CHECK_LOG(cudaSetDevice(device));
+    if (computed) CUDA_CHECK_LOG(cudaEventDestroy(computed));
+    if (stream) CUDA_CHECK_LOG(cudaStreamDestroy(stream));
+  }
+  std::size_t rows() const { return std::size_t(rowEnd - rowBegin); }
+};
+
+struct System {
+  std::size_t n = 0, ld = 0;
+  int blockRows = 0;         // rows per slot (the last may hold fewer); the all-gather's count
   float matrixScale = 1.0f;  // multiplies the gathered sum: undoes the storage scaling
+  MatrixPrecision precision = MatrixPrecision::Float;
+  std::vector<std::unique_ptr<Slot>> slots;
+  const NcclApi* nccl = nullptr;
+  std::vector<NcclApi::Comm> comms;
+  std::string exchange;
+
+  System() = default;
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+  ~System() {
+    for (NcclApi::Comm comm : comms)
+      if (comm) nccl->commDestroy(comm);
+  }
 
   Status uploadPlanar(DeviceBuffer<float>& buffer, const float* values) {
     if (Status s = buffer.allocate(3 * ld); !s) return s;
     CUDA_CHECK(cudaMemset(buffer.data(), 0, 3 * ld * sizeof(float)));
+    if (!values) return {};
     for (int c = 0; c < 3; ++c)
       CUDA_CHECK(cudaMemcpy(buffer.data() + std::size_t(c) * ld, values + std::size_t(c) * n, n * sizeof(float),
                             cudaMemcpyHostToDevice));
     return {};
   }
 
-  Status upload(const float* f, const float* rhoHost, const float* emissionHost, MatrixPrecision precision) {
-    if (Status s = matrixFloat.allocate(n * ld); !s) return s;
-    CUDA_CHECK(cudaMemset(matrixFloat.data(), 0, n * ld * sizeof(float)));
-    CUDA_CHECK(cudaMemcpy2D(matrixFloat.data(), ld * sizeof(float), f, n * sizeof(float), n * sizeof(float), n,
-                            cudaMemcpyHostToDevice));
-    if (precision != MatrixPrecision::Float) {
-      float largest = 0.0f;
-      for (std::size_t i = 0; i < n * n; ++i) largest = std::max(largest, std::fabs(f[i]));
-      float scale = 1.0f;
-      if (precision == MatrixPrecision::Half && largest > 0.0f)
-        scale = std::exp2(std::floor(std::log2(16384.0f / largest)));
-      matrixScale = 1.0f / scale;
-      const int blocks = 132 * 8;
-      if (precision == MatrixPrecision::Half) {
-        if (Status s = matrixHalf.allocate(n * ld); !s) return s;
-        convertMatrix<__half><<<blocks, 256>>>(matrixFloat.data(), matrixHalf.data(), n * ld, scale);
-        CUDA_CHECK_LAUNCH(convertMatrix<__half>);
-      } else {
-        if (Status s = matrixBf16.allocate(n * ld); !s) return s;
-        convertMatrix<__nv_bfloat16><<<blocks, 256>>>(matrixFloat.data(), matrixBf16.data(), n * ld, scale);
-        CUDA_CHECK_LAUNCH(convertMatrix<__nv_bfloat16>);
+  Status upload(Slot& slot, const float* f, const float* rhoHost, const float* emissionHost, float scale) {
+    CUDA_CHECK(cudaSetDevice(slot.device));
+    CUDA_CHECK(cudaStreamCreate(&slot.stream));
+    CUDA_CHECK(cudaEventCreateWithFlags(&slot.computed, cudaEventDisableTiming));
+    const std::size_t rows = slot.rows();
+    if (rows > 0) {
+      if (Status s = slot.matrixFloat.allocate(rows * ld); !s) return s;
+      CUDA_CHECK(cudaMemset(slot.matrixFloat.data(), 0, rows * ld * sizeof(float)));
+      CUDA_CHECK(cudaMemcpy2D(slot.matrixFloat.data(), ld * sizeof(float), f + std::size_t(slot.rowBegin) * n,
+                              n * sizeof(float), n * sizeof(float), rows, cudaMemcpyHostToDevice));
+      if (precision != MatrixPrecision::Float) {
+        const int blocks = 132 * 8;
+        if (precision == MatrixPrecision::Half) {
+          if (Status s = slot.matrixHalf.allocate(rows * ld); !s) return s;
+          convertMatrix<__half><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixHalf.data(), rows * ld, scale);
+          CUDA_CHECK_LAUNCH(convertMatrix<__half>);
+        } else {
+          if (Status s = slot.matrixBf16.allocate(rows * ld); !s) return s;
+          convertMatrix<__nv_bfloat16><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixBf16.data(), rows * ld,
+                                                        scale);
+          CUDA_CHECK_LAUNCH(convertMatrix<__nv_bfloat16>);
+        }
+        CUDA_CHECK(cudaDeviceSynchronize());
+        slot.matrixFloat = DeviceBuffer<float>();  // frees the float copy
       }
-      CUDA_CHECK(cudaDeviceSynchronize());
-      matrixFloat = DeviceBuffer<float>();  // frees the float copy
     }
-    if (Status s = uploadPlanar(emission, emissionHost); !s) return s;
-    if (Status s = uploadPlanar(rho, rhoHost); !s) return s;
-    if (Status s = uploadPlanar(b[0], emissionHost); !s) return s;  // B_0 = E
-    if (Status s = b[1].allocate(3 * ld); !s) return s;
-    CUDA_CHECK(cudaMemset(b[1].data(), 0, 3 * ld * sizeof(float)));
-    return sums.allocate(2);
+    if (Status s = uploadPlanar(slot.emission, emissionHost); !s) return s;
+    if (Status s = uploadPlanar(slot.rho, rhoHost); !s) return s;
+    if (Status s = uploadPlanar(slot.b[0], emissionHost); !s) return s;  // B_0 = E
+    if (Status s = uploadPlanar(slot.b[1], nullptr); !s) return s;     // padding stays 0: 0 * NaN would spread
+    return slot.sums.allocate(2);
   }
 
-  Status launch(MatrixPrecision precision, int from, bool withResidual) {
-    const int warps = int((n + kRowsPerWarp - 1) / kRowsPerWarp);
-    const int blocks = (warps + kWarpsPerBlock - 1) / kWarpsPerBlock;
-    constexpr int threads = kWarpsPerBlock * kWarpSize;
-    double* s = withResidual ? sums.data() : nullptr;
-    const int to = 1 - from;
-    const int rows = int(n);
-    switch (precision) {
-      case MatrixPrecision::Float:
-        jacobiIteration<float><<<blocks, threads>>>(matrixFloat.data(), rows, ld, matrixScale, b[from].data(),
-                                                    b[to].data(), emission.data(), rho.data(), s);
-        CUDA_CHECK_LAUNCH(jacobiIteration<float>);
-        break;
-      case MatrixPrecision::Half:
-        jacobiIteration<__half><<<blocks, threads>>>(matrixHalf.data(), rows, ld, matrixScale, b[from].data(),
-                                                     b[to].data(), emission.data(), rho.data(), s);
-        CUDA_CHECK_LAUNCH(jacobiIteration<__half>);
-        break;
-      case MatrixPrecision::BFloat16:
-        jacobiIteration<__nv_bfloat16><<<blocks, threads>>>(matrixBf16.data(), rows, ld, matrixScale,
-                                                            b[from].data(), b[to].data(), emission.data(),
-                                                            rho.data(), s);
-        CUDA_CHECK_LAUNCH(jacobiIteration<__nv_bfloat16>);
-        break;
+  /// Queues one iteration's kernel on the slot's stream.
+  Status launch(Slot& slot, int from, bool withResidual) {
+    CUDA_CHECK(cudaSetDevice(slot.device));
+    if (withResidual) CUDA_CHECK(cudaMemsetAsync(slot.sums.data(), 0, 2 * sizeof(double), slot.stream));
+    if (slot.rows() > 0) {
+      const int warps = int((slot.rows() + kRowsPerWarp - 1) / kRowsPerWarp);
+      const int blocks = (warps + kWarpsPerBlock - 1) / kWarpsPerBlock;
+      constexpr int threads = kWarpsPerBlock * kWarpSize;
+      double* s = withResidual ? slot.sums.data() : nullptr;
+      const int to = 1 - from;
+      const float* bIn = slot.b[from].data();
+      float* bOut = slot.b[to].data();
+      switch (precision) {
+        case MatrixPrecision::Float:
+          jacobiIteration<float><<<blocks, threads, 0, slot.stream>>>(slot.matrixFloat.data(), slot.rowBegin,
+                                                                      slot.rowEnd, ld, matrixScale, bIn, bOut,
+                                                                      slot.emission.data(), slot.rho.data(), s);
+          CUDA_CHECK_LAUNCH(jacobiIteration<float>);
+          break;
+        case MatrixPrecision::Half:
+          jacobiIteration<__half><<<blocks, threads, 0, slot.stream>>>(slot.matrixHalf.data(), slot.rowBegin,
+                                                                       slot.rowEnd, ld, matrixScale, bIn, bOut,
+                                                                       slot.emission.data(), slot.rho.data(), s);
+          CUDA_CHECK_LAUNCH(jacobiIteration<__half>);
+          break;
+        case MatrixPrecision::BFloat16:
+          jacobiIteration<__nv_bfloat16><<<blocks, threads, 0, slot.stream>>>(
+              slot.matrixBf16.data(), slot.rowBegin, slot.rowEnd, ld, matrixScale, bIn, bOut, slot.emission.data(),
+              slot.rho.data(), s);
+          CUDA_CHECK_LAUNCH(jacobiIteration<__nv_bfloat16>);
+          break;
+      }
+    }
+    CUDA_CHECK(cudaEventRecord(slot.computed, slot.stream));
+    return {};
+  }
+
+  /// Chooses how blocks travel; NCCL needs distinct devices (one rank per GPU).
+  Status prepareExchange(bool disableNccl) {
+    if (slots.size() == 1) {
+      exchange = "none";
+      return {};
+    }
+    bool distinct = true, peer = true;
+    for (std::size_t a = 0; a < slots.size(); ++a)
+      for (std::size_t b = 0; b < slots.size(); ++b) {
+        if (a == b) continue;
+        const int da = slots[a]->device, db = slots[b]->device;
+        if (da == db) {
+          distinct = false;
+          continue;
+        }
+        int can = 0;
+        CUDA_CHECK(cudaDeviceCanAccessPeer(&can, da, db));
+        if (!can) {
+          peer = false;
+          continue;
+        }
+        CUDA_CHECK(cudaSetDevice(da));
+        const cudaError_t enabled = cudaDeviceEnablePeerAccess(db, 0);
+        if (enabled == cudaErrorPeerAccessAlreadyEnabled) (void)cudaGetLastError();
+        else CUDA_CHECK(enabled);
+      }
+    if (!distinct) {
+      exchange = "copies on one device (virtual GPUs)";
+      return {};
+    }
+    std::string why = "disabled";
+    if (!disableNccl) {
+      nccl = loadNccl(why);
+      if (nccl) {
+        std::vector<int> devices;
+        for (const auto& slot : slots) devices.push_back(slot->device);
+        comms.assign(slots.size(), nullptr);
+        const int result = nccl->commInitAll(comms.data(), int(slots.size()), devices.data());
+        if (result == 0) {
+          exchange = "nccl all-gather (NCCL " + std::to_string(nccl->version) + ")";
+          return {};
+        }
+        why = std::string("ncclCommInitAll failed: ") + nccl->errorString(result);
+        comms.clear();
+        nccl = nullptr;
+      }
+    }
+    exchange = std::string(peer ? "peer copies (P2P)" : "peer copies (through the host)") + "; NCCL not used: " + why;
+    return {};
+  }
+
+  /// Every slot's block of B_{k+1} (in b[to]) to every other slot.
+  Status exchangeBlocks(int to) {
+    if (slots.size() == 1) return {};
+    if (nccl) {
+      if (int r = nccl->groupStart(); r != 0) return Error{std::string("ncclGroupStart: ") + nccl->errorString(r)};
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t g = 0; g < slots.size(); ++g) {
+          float* whole = slots[g]->b[to].data() + std::size_t(c) * ld;
+          // In place: rank g's block already sits at its offset in the receive buffer.
+          const int r = nccl->allGatherFloat(whole + std::size_t(g) * std::size_t(blockRows), whole,
+                                             std::size_t(blockRows), comms[g], slots[g]->stream);
+          if (r != 0) {
+            nccl->groupEnd();
+            return Error{std::string("ncclAllGather: ") + nccl->errorString(r)};
+          }
+        }
+      if (int r = nccl->groupEnd(); r != 0) return Error{std::string("ncclGroupEnd: ") + nccl->errorString(r)};
+      return {};
+    }
+    for (const auto& target : slots) {
+      CUDA_CHECK(cudaSetDevice(target->device));
+      for (const auto& source : slots) {
+        if (source == target || source->rows() == 0) continue;
+        CUDA_CHECK(cudaStreamWaitEvent(target->stream, source->computed, 0));
+        for (int c = 0; c < 3; ++c) {
+          const std::size_t at = std::size_t(c) * ld + std::size_t(source->rowBegin);
+          CUDA_CHECK(cudaMemcpyPeerAsync(target->b[to].data() + at, target->device, source->b[to].data() + at,
+                                         source->device, source->rows() * sizeof(float), target->stream));
+        }
+      }
+    }
+    return {};
+  }
+
+  /// ||B_{k+1} - B_k||^2 and ||B_k||^2 summed over the slots (waits for them).
+  Status readSums(double& change, double& size) {
+    change = size = 0.0;
+    for (const auto& slot : slots) {
+      double host[2] = {0.0, 0.0};
+      CUDA_CHECK(cudaSetDevice(slot->device));
+      CUDA_CHECK(cudaMemcpyAsync(host, slot->sums.data(), sizeof(host), cudaMemcpyDeviceToHost, slot->stream));
+      CUDA_CHECK(cudaStreamSynchronize(slot->stream));
+      change += host[0];
+      size += host[1];
     }
     return {};
   }
 };
 
 std::size_t elementBytes(MatrixPrecision p) { return p == MatrixPrecision::Float ? 4 : 2; }
+
+/// The power of two half storage multiplies F by (see MatrixPrecision).
+float storageScale(const float* f, std::size_t n, MatrixPrecision precision) {
+  if (precision != MatrixPrecision::Half) return 1.0f;
+  float largest = 0.0f;
+  for (std::size_t i = 0; i < n * n; ++i) largest = std::max(largest, std::fabs(f[i]));
+  return largest > 0.0f ? std::exp2(std::floor(std::log2(16384.0f / largest))) : 1.0f;
+}
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The iterations, back to back; B_k of the last one in `current` on every slot.
+Status iterate(System& system, const JacobiOptions& options, JacobiResult& result, int& current) {
+  const int every = std::max(1, options.residualEvery);
+  const auto clock = std::chrono::steady_clock::now();
+  for (int k = 0;; ++k) {
+    const bool check = k % every == 0 || k >= options.maxIterations;
+    for (const auto& slot : system.slots)
+      if (Status s = system.launch(*slot, current, check); !s) return s;
+    if (check) {
+      double change = 0.0, size = 0.0;
+      if (Status s = system.readSums(change, size); !s) return s;
+      const double norm = std::sqrt(size);
+      result.residual = norm > 0.0 ? std::sqrt(change) / norm
+                                   : (change == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
+      result.historyIterations.push_back(k);
+      result.history.push_back(result.residual);
+      result.historySeconds.push_back(since(clock));
+      result.iterations = k;
+      if (options.onResidual) options.onResidual(k, result.residual);
+      if (result.residual < options.tolerance || k >= options.maxIterations) {
+        result.converged = result.residual < options.tolerance;
+        return {};  // B_k (in b[current]) is the answer, as on the CPU
+      }
+    }
+    if (Status s = system.exchangeBlocks(1 - current); !s) return s;
+    current = 1 - current;
+  }
+}
 
 }  // namespace
 
@@ -258,49 +447,51 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
                                          const JacobiOptions& options) {
   if (n == 0) return Error{"solveJacobiOnDevice: empty system"};
   if (n > std::size_t(std::numeric_limits<int>::max() / 2)) return Error{"solveJacobiOnDevice: system too large"};
-  if (deviceCount() == 0) return Error{deviceDescription(0)};
-  DeviceSystem system;
-  system.n = n;
-  system.ld = (n + kColumnPadding - 1) / kColumnPadding * kColumnPadding;
-  if (Status s = system.upload(f, rho, emission, options.precision); !s) return Error{s.message()};
+  Result<std::vector<int>> devices = selectDevices(options.gpus, options.forceVirtualGpus);
+  if (!devices) return devices.error();
+  const std::size_t gpus = devices->size();
 
+  System system;
+  system.n = n;
+  system.precision = options.precision;
+  // Blocks of a multiple of the rows a warp computes, so no warp straddles two GPUs.
+  system.blockRows = int((n + gpus - 1) / gpus + kRowsPerWarp - 1) / kRowsPerWarp * kRowsPerWarp;
+  const std::size_t covered = std::max(n, gpus * std::size_t(system.blockRows));
+  system.ld = (covered + kColumnPadding - 1) / kColumnPadding * kColumnPadding;
+  const float scale = storageScale(f, n, options.precision);
+  system.matrixScale = 1.0f / scale;
+  for (std::size_t g = 0; g < gpus; ++g) {
+    auto slot = std::make_unique<Slot>();
+    slot->device = devices.value()[g];
+    slot->rowBegin = int(std::min(n, g * std::size_t(system.blockRows)));
+    slot->rowEnd = int(std::min(n, (g + 1) * std::size_t(system.blockRows)));
+    system.slots.push_back(std::move(slot));
+    if (Status s = system.upload(*system.slots.back(), f, rho, emission, scale); !s) return Error{s.message()};
+  }
+  if (Status s = system.prepareExchange(options.disableNccl); !s) return Error{s.message()};
+
+  JacobiResult result;
+  result.devices = devices.value();
+  result.exchange = system.exchange;
+  result.matrixBytes = double(n) * double(system.ld) * double(elementBytes(options.precision));
+
+  // Timed on the first slot's device: the other streams start after its start
+  // event and it waits for theirs before its stop event.
+  Slot& first = *system.slots.front();
+  CUDA_CHECK(cudaSetDevice(first.device));
   cudaEvent_t start = nullptr, stop = nullptr;
   CUDA_CHECK(cudaEventCreate(&start));
   CUDA_CHECK(cudaEventCreate(&stop));
-  JacobiResult result;
-  result.matrixBytes = double(n) * double(system.ld) * double(elementBytes(options.precision));
-  const int every = std::max(1, options.residualEvery);
-  int current = 0;
-  Status failure;
-  CUDA_CHECK(cudaEventRecord(start));
-  for (int k = 0;; ++k) {
-    const bool check = k % every == 0 || k >= options.maxIterations;
-    if (check) {
-      if (cudaMemsetAsync(system.sums.data(), 0, 2 * sizeof(double)) != cudaSuccess) {
-        failure = Error{"solveJacobiOnDevice: cudaMemsetAsync failed"};
-        break;
-      }
-    }
-    if (failure = system.launch(options.precision, current, check); !failure) break;
-    if (check) {
-      double sums[2] = {0.0, 0.0};
-      if (cudaMemcpy(sums, system.sums.data(), sizeof(sums), cudaMemcpyDeviceToHost) != cudaSuccess) {
-        failure = Error{"solveJacobiOnDevice: reading the residual failed"};
-        break;
-      }
-      const double size = std::sqrt(sums[1]);
-      result.residual = size > 0.0 ? std::sqrt(sums[0]) / size : (sums[0] == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
-      result.historyIterations.push_back(k);
-      result.history.push_back(result.residual);
-      result.iterations = k;
-      if (result.residual < options.tolerance || k >= options.maxIterations) {
-        result.converged = result.residual < options.tolerance;
-        break;  // B_k (in b[current]) is the answer, as on the CPU
-      }
-    }
-    current = 1 - current;
+  CUDA_CHECK(cudaEventRecord(start, first.stream));
+  for (const auto& slot : system.slots) {
+    CUDA_CHECK(cudaSetDevice(slot->device));
+    CUDA_CHECK(cudaStreamWaitEvent(slot->stream, start, 0));
   }
-  CUDA_CHECK(cudaEventRecord(stop));
+  int current = 0;
+  const Status failure = iterate(system, options, result, current);
+  CUDA_CHECK(cudaSetDevice(first.device));
+  for (const auto& slot : system.slots) CUDA_CHECK(cudaStreamWaitEvent(first.stream, slot->computed, 0));
+  CUDA_CHECK(cudaEventRecord(stop, first.stream));
   CUDA_CHECK(cudaEventSynchronize(stop));
   float ms = 0.0f;
   CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
@@ -312,7 +503,7 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
   result.radiosity.resize(3 * n);
   for (int c = 0; c < 3; ++c)
     CUDA_CHECK(cudaMemcpy(result.radiosity.data() + std::size_t(c) * n,
-                          system.b[current].data() + std::size_t(c) * system.ld, n * sizeof(float),
+                          first.b[current].data() + std::size_t(c) * system.ld, n * sizeof(float),
                           cudaMemcpyDeviceToHost));
   return result;
 }

@@ -3,6 +3,7 @@
 #include "cuda/jacobi.h"
 #include "cuda/smoke.h"
 #include "cuda/traverse.h"
+#include "cuda/wavefront_run.h"
 
 namespace penumbra::cuda {
 
@@ -30,6 +31,15 @@ Result<TraceTiming> timeTrace(const GpuBvh&, const std::vector<Ray>&, TraceQuery
   return Error{kNotCompiled};
 }
 
+struct OcclusionTracer::Impl {};
+OcclusionTracer::OcclusionTracer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+OcclusionTracer::~OcclusionTracer() = default;
+int OcclusionTracer::device() const { return 0; }
+double OcclusionTracer::kernelSeconds() const { return 0.0; }
+std::uint64_t OcclusionTracer::raysTraced() const { return 0; }
+Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh&, int) { return Error{kNotCompiled}; }
+Status OcclusionTracer::traceAny(std::span<const Ray>, std::vector<std::uint8_t>&) { return Error{kNotCompiled}; }
+
 const char* matrixPrecisionName(MatrixPrecision precision) {
   switch (precision) {
     case MatrixPrecision::Float: return "float";
@@ -37,6 +47,10 @@ const char* matrixPrecisionName(MatrixPrecision precision) {
     case MatrixPrecision::BFloat16: return "bf16";
   }
   return "?";
+}
+
+Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene&, int, std::uint32_t, std::uint32_t, std::uint32_t) {
+  return Error{std::string("--device cuda: ") + kNotCompiled + "; use --device cpu"};
 }
 
 Result<JacobiResult> solveJacobiOnDevice(const float*, std::size_t, const float*, const float*, const JacobiOptions&) {

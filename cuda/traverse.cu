@@ -206,4 +206,74 @@ Result<TraceTiming> timeTrace(const GpuBvh& bvh, const std::vector<Ray>& rays, T
   return timing;
 }
 
+struct OcclusionTracer::Impl {
+  int device = 0;
+  DeviceBuffer<GpuBvhNode> nodes;
+  DeviceBuffer<GpuTriangle> triangles;
+  DeviceBuffer<Ray> rays;
+  DeviceBuffer<std::uint8_t> occluded;
+  DeviceBuffer<int> counter;
+  cudaEvent_t start = nullptr, stop = nullptr;
+  int persistentBlocks = 1;
+  double kernelSeconds = 0.0;
+  std::uint64_t raysTraced = 0;
+
+  ~Impl() {
+    CUDA_CHECK_LOG(cudaSetDevice(device));  // the buffers, freed after this body, live there
+    if (start) CUDA_CHECK_LOG(cudaEventDestroy(start));
+    if (stop) CUDA_CHECK_LOG(cudaEventDestroy(stop));
+  }
+};
+
+OcclusionTracer::OcclusionTracer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+OcclusionTracer::~OcclusionTracer() = default;
+int OcclusionTracer::device() const { return impl_->device; }
+double OcclusionTracer::kernelSeconds() const { return impl_->kernelSeconds; }
+std::uint64_t OcclusionTracer::raysTraced() const { return impl_->raysTraced; }
+
+Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh& bvh, int device) {
+  if (device < 0 || device >= deviceCount()) return Error{deviceDescription(device)};
+  auto impl = std::make_unique<Impl>();
+  impl->device = device;
+  CUDA_CHECK(cudaSetDevice(device));
+  if (Status s = impl->nodes.upload(bvh.nodes); !s) return Error{s.message()};
+  if (Status s = impl->triangles.upload(bvh.triangles); !s) return Error{s.message()};
+  if (Status s = impl->counter.allocate(1); !s) return Error{s.message()};
+  CUDA_CHECK(cudaEventCreate(&impl->start));
+  CUDA_CHECK(cudaEventCreate(&impl->stop));
+  int sms = 0, perSm = 0;
+  CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>, kThreadsPerBlock, 0));
+  impl->persistentBlocks = std::max(1, sms * perSm);
+  return std::unique_ptr<OcclusionTracer>(new OcclusionTracer(std::move(impl)));
+}
+
+Status OcclusionTracer::traceAny(std::span<const Ray> batch, std::vector<std::uint8_t>& answer) {
+  answer.resize(batch.size());
+  if (batch.empty()) return {};
+  if (batch.size() > std::size_t(std::numeric_limits<int>::max() - 2 * kWarpSize))
+    return Error{"OcclusionTracer: at most 2^31 - 65 rays in one batch"};
+  Impl& m = *impl_;
+  CUDA_CHECK(cudaSetDevice(m.device));
+  if (m.rays.size() < batch.size()) {
+    if (Status s = m.rays.allocate(batch.size()); !s) return s;
+    if (Status s = m.occluded.allocate(batch.size()); !s) return s;
+  }
+  CUDA_CHECK(cudaMemcpy(m.rays.data(), batch.data(), batch.size() * sizeof(Ray), cudaMemcpyHostToDevice));
+  CUDA_CHECK(cudaMemsetAsync(m.counter.data(), 0, sizeof(int)));
+  const int count = int(batch.size());
+  const int blocks = std::min(m.persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
+  CUDA_CHECK(cudaEventRecord(m.start));
+  persistentTraceKernel<true><<<blocks, kThreadsPerBlock>>>(m.nodes.data(), m.triangles.data(), m.rays.data(), count,
+                                                            nullptr, m.occluded.data(), m.counter.data());
+  CUDA_CHECK_LAUNCH(persistentTraceKernel<true>);
+  CUDA_CHECK(cudaEventRecord(m.stop));
+  CUDA_CHECK(cudaMemcpy(answer.data(), m.occluded.data(), batch.size(), cudaMemcpyDeviceToHost));
+  float ms = 0.0f;
+  CUDA_CHECK(cudaEventElapsedTime(&ms, m.start, m.stop));
+  m.kernelSeconds += double(ms) * 1e-3;
+  m.raysTraced += batch.size();
+  return {};
+}
+
 }  // namespace penumbra::cuda

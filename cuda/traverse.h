@@ -4,6 +4,8 @@
 // needs and waits for the answers; the timed variant keeps the BVH and rays
 // resident and launches the kernel repeatedly.
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "cuda/bvh_build.h"
@@ -45,5 +47,28 @@ struct TraceBenchOptions {
 /// Times the kernel alone (no transfers): warm-up launches, then the median of `repeats`.
 Result<TraceTiming> timeTrace(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
                               const TraceBenchOptions& options = {});
+
+/// A BVH kept resident on one device for many batches of any-hit rays (the
+/// raycast form factors' visibility): the tree is uploaded once, the ray and
+/// answer buffers grow to the largest batch and are reused.
+class OcclusionTracer {
+ public:
+  static Result<std::unique_ptr<OcclusionTracer>> create(const GpuBvh& bvh, int device = 0);
+  ~OcclusionTracer();
+  OcclusionTracer(const OcclusionTracer&) = delete;
+  OcclusionTracer& operator=(const OcclusionTracer&) = delete;
+
+  /// occluded[i] = 1 when anything lies in (tMin, tMax) of rays[i] (persistent threads); waits for the answer.
+  Status traceAny(std::span<const Ray> rays, std::vector<std::uint8_t>& occluded);
+  int device() const;
+  /// Kernel time summed over the batches so far (cudaEvent timing), and the rays traced.
+  double kernelSeconds() const;
+  std::uint64_t raysTraced() const;
+
+ private:
+  struct Impl;
+  explicit OcclusionTracer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace penumbra::cuda

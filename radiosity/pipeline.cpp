@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "radiosity/adaptive.h"
 #include "radiosity/embree_visibility.h"
+#include "radiosity/gpu_form_factors.h"
+#include "radiosity/gpu_solver.h"
 #include "radiosity/memory.h"
 
 namespace penumbra {
@@ -57,11 +60,18 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   if (!(settings.tolerance > 0.0)) return Error{fmt::format("tolerance {} must be positive", settings.tolerance)};
   if (settings.maxIterations < 0)
     return Error{fmt::format("max iterations {} must not be negative", settings.maxIterations)};
+  if (options.device != "cpu" && options.device != "cuda")
+    return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
+  if (options.device == "cuda")
+    if (Status s = checkGpuSolve(settings.solver, options.gpu); !s) return Error{s.message()};
+  const bool gpuFormFactors = options.device == "cuda" && settings.formFactors == "raycast";
+
+  if (settings.adaptiveThreshold > 0.0 && !options.mesh) return solveRadiosityAdaptive(scene, options, diagnostics);
 
   RadiosityResult result;
   Stats& stats = result.stats;
   auto start = std::chrono::steady_clock::now();
-  result.mesh = buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
+  result.mesh = options.mesh ? *options.mesh : buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
   result.system = makeSystem(result.mesh, scene);
   const std::size_t n = result.mesh.size();
   stats.set("mesh.seconds", since(start));
@@ -71,7 +81,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   if (n == 0) return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
 
   std::unique_ptr<EmbreeVisibility> visibility;
-  if (settings.formFactors == "analytic" || settings.formFactors == "raycast") {
+  if ((settings.formFactors == "analytic" || settings.formFactors == "raycast") && !gpuFormFactors) {
     start = std::chrono::steady_clock::now();
     Result<std::unique_ptr<EmbreeVisibility>> built = EmbreeVisibility::build(scene);
     if (!built) return built.error();
@@ -96,7 +106,21 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   if (fits.ok()) {
     start = std::chrono::steady_clock::now();
     FormFactorCounters counters;
-    FormFactorMatrix f = computeFormFactorMatrix(*method.value(), n, counters);
+    FormFactorMatrix f;
+    if (gpuFormFactors) {
+      GpuFormFactorFigures figures;
+      Result<FormFactorMatrix> computed =
+          computeRaycastFormFactorsOnGpu(scene, result.mesh, ffOptions, options.gpu, counters, &figures);
+      if (!computed) return computed.error();
+      f = std::move(computed.value());
+      stats.set("form_factors.device", std::string("cuda"));
+      stats.set("form_factors.gpu_trace_seconds", figures.traceSeconds);
+      stats.set("form_factors.gpu_sample_seconds", figures.sampleSeconds);
+      stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
+      stats.set("bvh.triangles", std::int64_t(figures.triangles));
+    } else {
+      f = computeFormFactorMatrix(*method.value(), n, counters);
+    }
     recordCounters(stats, counters, since(start));
     const FormFactorChecks checks = checkFormFactors(f, result.system.area);
     recordChecks(stats, checks);
@@ -106,7 +130,8 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     result.checks = checks;
     stats.set("solver.storage", std::string("dense"));
     start = std::chrono::steady_clock::now();
-    solved = runSolver(settings.solver, result.system, f, solve);
+    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, solve, options.gpu, &stats)
+                                      : runSolver(settings.solver, result.system, f, solve);
     stats.set("solver.seconds", since(start));
     if (solved) {
       const EnergyBalance balance = energyBalance(result.system, f, solved->radiosity);
@@ -152,7 +177,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     // Jacobi makes iterations + 1 products; each reads F once.
     const double perIteration = stats.number("solver.seconds") / (s.iterations + 1);
     stats.set("solver.seconds_per_iteration", perIteration);
-    if (options.measureBandwidth && settings.solver == "jacobi" && result.checks) {
+    if (options.measureBandwidth && settings.solver == "jacobi" && result.checks && options.device == "cpu") {
       const double matrixBytes = FormFactorMatrix::bytesFor(n);
       const double bandwidth = measureReadBandwidth(std::size_t(std::max(matrixBytes, 256.0 * 1024 * 1024)));
       stats.set("memory.read_bytes_per_second", bandwidth);
@@ -160,7 +185,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       if (bandwidth > 0.0) stats.set("solver.bandwidth_fraction", matrixBytes / perIteration / bandwidth);
     }
   }
-  stats.set("device", std::string("cpu"));
+  stats.set("device", options.device);
   return result;
 }
 

@@ -14,6 +14,7 @@
 #include "engine/stats.h"
 #include "engine/status.h"
 #include "radiosity/form_factors.h"
+#include "radiosity/gpu_options.h"
 #include "radiosity/mesher.h"
 #include "radiosity/solver.h"
 #include "radiosity/system.h"
@@ -32,6 +33,13 @@ struct RadiosityOptions {
   bool measureBandwidth = false;
   /// Called after every solver iteration.
   std::function<void(const IterationReport&)> onIteration;
+  /// Solve on this mesh instead of meshing the scene (adaptive subdivision's
+  /// passes); the scene still gives materials and visibility.
+  const RadiosityMesh* mesh = nullptr;
+  /// "cpu", or "cuda": the Jacobi solve on the GPU(s) (radiosity/gpu_solver.h)
+  /// and the raycast method's visibility rays traced there (radiosity/gpu_form_factors.h).
+  std::string device = "cpu";
+  GpuOptions gpu;
 };
 
 struct RadiosityResult {
@@ -45,6 +53,8 @@ struct RadiosityResult {
 
 /// Runs everything; an unknown method or solver, a matrix too large for the
 /// memory, a system with no steady state or an Embree failure gives one Error.
+/// With settings.adaptiveThreshold > 0 (and no options.mesh) it refines and
+/// solves again (radiosity/adaptive.h).
 Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
 
 /// Power balance of a solution, per channel (W when the scene is in metres):

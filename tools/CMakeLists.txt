@@ -19,13 +19,19 @@ endif()
 # the device machine); built only with the CUDA back end.
 if(PENUMBRA_HAVE_CUDA)
   add_executable(gpu_validate ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/gpu_validate.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/radiosity_bench.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/device_baselines.cu)
-  target_link_libraries(gpu_validate PRIVATE fmt::fmt spdlog::spdlog penumbra::cuda penumbra::raytrace embree TBB::tbb CUDA::cudart_static)
+  target_link_libraries(gpu_validate PRIVATE fmt::fmt spdlog::spdlog penumbra::cuda penumbra::raytrace penumbra::radiosity embree TBB::tbb CUDA::cudart_static)
   if(TARGET CUDA::cublas)
     target_link_libraries(gpu_validate PRIVATE CUDA::cublas)
     target_compile_definitions(gpu_validate PRIVATE PENUMBRA_HAVE_CUBLAS=1)
   endif()
   target_compile_definitions(gpu_validate PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The GPU renderer against the CPU's on the shipped scenes (cuda/wavefront.h).
+  add_executable(wavefront_bench ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/wavefront_bench.cpp)
+  target_link_libraries(wavefront_bench PRIVATE penumbra::cuda penumbra::raytrace)
+  target_compile_definitions(wavefront_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  penumbra_warnings(wavefront_bench)
   target_compile_options(gpu_validate PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
   penumbra_warnings(gpu_validate)
 endif()

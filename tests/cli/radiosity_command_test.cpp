@@ -1,5 +1,7 @@
 // End-to-end: `penumbra radiosity` solves the shipped Cornell box and writes
 // the files of the contract; impossible requests end with one clear message.
+#include <filesystem>
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,6 +10,7 @@
 #include <sstream>
 
 #include "cli/cli_runner.h"
+#include "engine/image_io.h"
 
 namespace penumbra::test {
 namespace {
@@ -77,10 +80,99 @@ TEST(RadiosityCommand, ProgressiveRefinementReportsUnshotEnergy) {
   EXPECT_LT(previous, 0.05);
 }
 
-TEST(RadiosityCommand, CudaIsRefusedClearly) {
-  CliResult r = runCli("radiosity " + sourcePath("scenes/cornell-box.json") + " --device cuda");
-  EXPECT_NE(r.exitCode, 0);
-  EXPECT_NE(r.output.find("not part of this build yet"), std::string::npos) << r.output;
+TEST(RadiosityCommand, AdaptiveSubdivisionReportsWhatEachPassAdded) {
+  TempDir dir("radiosity-adaptive");
+  const std::string base = "radiosity " + sourcePath("scenes/cornell-box.json") +
+                           " --hemicube-resolution 32 --max-element-area 20000 -q --adaptive-threshold 0.2";
+  CliResult r = runCli(base + " --adaptive-passes 1 --max-elements 400 --stats " + (dir / "stats.json").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json stats = nlohmann::json::parse(readText(dir / "stats.json"));
+  const std::int64_t initial = stats["adaptive"]["initial_elements"], added = stats["adaptive"]["pass1"]["added"];
+  EXPECT_GT(added, 0);
+  EXPECT_EQ(stats["adaptive"]["passes"], 1);
+  EXPECT_FALSE(stats["adaptive"].contains("pass2"));
+  // Each split element becomes four: three more per split, the forced ones included.
+  EXPECT_EQ(added % 3, 0);
+  EXPECT_EQ(stats["adaptive"]["pass1"]["elements"], initial + added);
+  EXPECT_EQ(stats["mesh"]["elements"], initial + added);
+  EXPECT_LE(initial + added, 400);
+
+  // A budget of 10 more elements than the first mesh allows three splits at most.
+  CliResult capped = runCli(base + " --adaptive-passes 3 --max-elements " + std::to_string(initial + 10) +
+                            " --stats " + (dir / "capped.json").string());
+  ASSERT_EQ(capped.exitCode, 0) << capped.output;
+  const nlohmann::json cappedStats = nlohmann::json::parse(readText(dir / "capped.json"));
+  EXPECT_GT(cappedStats["mesh"]["elements"].get<std::int64_t>(), initial);
+  EXPECT_LE(cappedStats["mesh"]["elements"].get<std::int64_t>(), initial + 10);
+}
+
+TEST(RadiosityCommand, OutputImageShowsTheSolution) {
+  TempDir dir("radiosity-image");
+  CliResult r = runCli("radiosity " + sourcePath("scenes/cornell-box.json") +
+                       " --hemicube-resolution 32 --max-element-area 20000 -q -o " + (dir / "cornell.pfm").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  Result<Image> image = readImage(dir / "cornell.pfm");
+  ASSERT_TRUE(image.ok()) << image.error().message;
+  EXPECT_EQ(image->width, 512);  // the scene camera's resolution
+  EXPECT_EQ(image->height, 512);
+  // The light (L_e = (17, 12, 4)) is seen from below: radiance B/pi = L_e + rho H/pi there, at least L_e.
+  float brightest = 0.0f, darkest = 1e30f;
+  for (const Rgb& p : image->pixels) {
+    brightest = std::max(brightest, p.x);
+    darkest = std::min(darkest, std::min({p.x, p.y, p.z}));
+  }
+  EXPECT_GE(brightest, 17.0f);
+  EXPECT_LT(brightest, 17.0f * 1.5f);
+  EXPECT_GE(darkest, 0.0f);
+}
+
+TEST(RadiosityCommand, TessellationToleranceBoundsTheSpheresArea) {
+  TempDir dir("radiosity-tessellation");
+  const auto scene = dir / "ball.json";
+  std::ofstream(scene) << R"({
+    "format": "penumbra/1",
+    "camera": { "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_y": 60, "resolution": [16, 16] },
+    "materials": { "lamp": { "diffuse": [0.5, 0.5, 0.5], "emission": [1, 1, 1] } },
+    "objects": [ { "type": "sphere", "material": "lamp", "center": [0, 0, 0], "radius": 2 } ]
+  })";
+  constexpr double kPi = 3.14159265358979323846;
+  const double exact = 4.0 * kPi * 4.0;
+  std::int64_t previous = 0;
+  for (const double tolerance : {0.1, 0.01}) {
+    const auto patches = dir / "patches.csv";
+    CliResult r = runCli("radiosity " + scene.string() + " --hemicube-resolution 16 -q --tessellation-tolerance " +
+                         std::to_string(tolerance) + " --patches " + patches.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::istringstream rows(readText(patches));
+    std::string line;
+    std::getline(rows, line);
+    double area = 0.0;
+    std::int64_t count = 0;
+    while (std::getline(rows, line)) {
+      std::istringstream fields(line);
+      std::string id, a;
+      std::getline(fields, id, ',');
+      std::getline(fields, a, ',');
+      area += std::stod(a);
+      ++count;
+    }
+    // Inscribed facets within t of a sphere of radius r keep at least 1 - 2t/r of its area.
+    EXPECT_LE(area, exact) << tolerance;
+    EXPECT_GE(area, exact * (1.0 - 2.0 * tolerance / 2.0)) << tolerance;
+    EXPECT_GT(count, previous) << tolerance;
+    previous = count;
+  }
+}
+
+TEST(RadiosityCommand, CudaWithoutADeviceIsRefusedClearly) {
+  const std::string patches = (std::filesystem::temp_directory_path() / "penumbra-cuda-refused.csv").string();
+  std::filesystem::remove(patches);
+  CliResult r = runCli("radiosity " + sourcePath("scenes/cornell-box.json") + " --device cuda --patches " + patches);
+  if (r.exitCode == 0) GTEST_SKIP() << "a CUDA device is present; tests/cuda checks the GPU solve";
+  // One message that names the device and what to do, and no partial output.
+  EXPECT_NE(r.output.find("--device cuda"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("CUDA"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(patches));
 }
 
 TEST(RadiosityCommand, UnknownSolverIsRefused) {

@@ -1,7 +1,9 @@
 // The device Jacobi against a double-precision CPU Jacobi on the same inputs.
 #include "cuda/jacobi.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +96,99 @@ TEST(JacobiOnDevice, HalfAndBfloat16StorageStayCloseToTheReference) {
     EXPECT_LT(error, p == MatrixPrecision::Half ? 1e-3 : 8e-3) << matrixPrecisionName(p);
     std::printf("  %s storage: relative L2 error %.3e\n", matrixPrecisionName(p), error);
   }
+}
+
+TEST(JacobiOnDevice, MatchesDoubleReferenceAtN16384) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectMatchesReference(16384, 8);
+}
+
+TEST(SelectDevices, NoDeviceIsAnError) {
+  if (deviceCount() > 0) GTEST_SKIP() << "a device is present: " << deviceDescription(0);
+  EXPECT_FALSE(selectDevices(0).ok());
+  EXPECT_FALSE(selectDevices(2, 2).ok());  // virtual GPUs need device 0
+}
+
+TEST(SelectDevices, VirtualGpusAllMapToDeviceZero) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  const Result<std::vector<int>> two = selectDevices(0, 2);
+  ASSERT_TRUE(two.ok()) << two.error().message;
+  EXPECT_EQ(two.value(), (std::vector<int>{0, 0}));
+  const Result<std::vector<int>> one = selectDevices(1, 3);
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one.value(), (std::vector<int>{0}));
+  EXPECT_FALSE(selectDevices(4, 3).ok());
+  EXPECT_FALSE(selectDevices(deviceCount() + 1).ok());
+  EXPECT_FALSE(selectDevices(-1).ok());
+}
+
+/// The split over `gpus` GPUs against one GPU: the same rows by the same
+/// kernel, so B agrees to the last bit (the issue asks 1e-6 relative).
+void expectSplitEqualsOneGpu(std::size_t n, int gpus, bool virtualGpus, MatrixPrecision precision) {
+  const RandomSystem s = makeRandomSystem(n, 11 + n);
+  JacobiOptions options;
+  options.tolerance = 1e-6;
+  options.maxIterations = 300;
+  options.residualEvery = 3;
+  options.precision = precision;
+  const Result<JacobiResult> one = solveJacobiOnDevice(s.f.data(), n, s.rho.data(), s.emission.data(), options);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  EXPECT_EQ(one.value().exchange, "none");
+  options.gpus = gpus;
+  if (virtualGpus) options.forceVirtualGpus = gpus;
+  const Result<JacobiResult> split = solveJacobiOnDevice(s.f.data(), n, s.rho.data(), s.emission.data(), options);
+  ASSERT_TRUE(split.ok()) << split.error().message;
+  ASSERT_EQ(split.value().devices.size(), std::size_t(gpus));
+  std::printf("  n=%zu, %d %s GPUs, %s: exchange %s\n", n, gpus, virtualGpus ? "virtual" : "real",
+              matrixPrecisionName(precision), split.value().exchange.c_str());
+  EXPECT_EQ(split.value().iterations, one.value().iterations);
+  const std::vector<float>& a = one.value().radiosity;
+  const std::vector<float>& b = split.value().radiosity;
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t identical = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    identical += a[i] == b[i] ? 1 : 0;
+    worst = std::max(worst, std::fabs(double(a[i]) - double(b[i])) / std::max(1e-30, std::fabs(double(a[i]))));
+  }
+  EXPECT_LE(worst, 1e-6);
+  EXPECT_EQ(identical, a.size()) << "same arithmetic per row: expected bit-identical B";
+}
+
+TEST(JacobiMultiGpu, TwoVirtualGpusOnOneDeviceEqualOneGpu) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectSplitEqualsOneGpu(2000, 2, true, MatrixPrecision::Float);
+  expectSplitEqualsOneGpu(777, 2, true, MatrixPrecision::Float);  // blocks not a multiple of the padding
+}
+
+TEST(JacobiMultiGpu, UnevenVirtualSplitsAndHalfStorage) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectSplitEqualsOneGpu(1001, 3, true, MatrixPrecision::Float);
+  expectSplitEqualsOneGpu(1500, 2, true, MatrixPrecision::Half);
+  expectSplitEqualsOneGpu(1500, 4, true, MatrixPrecision::BFloat16);
+  expectSplitEqualsOneGpu(10, 4, true, MatrixPrecision::Float);  // a GPU with no rows
+}
+
+TEST(JacobiMultiGpu, RealGpusEqualOneGpu) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  if (deviceCount() < 2) GTEST_SKIP() << "one CUDA device: the split over real GPUs needs two";
+  expectSplitEqualsOneGpu(4096, 2, false, MatrixPrecision::Float);
+  expectSplitEqualsOneGpu(4096, deviceCount(), false, MatrixPrecision::Float);
+}
+
+TEST(JacobiMultiGpu, PeerCopiesWithoutNcclEqualOneGpu) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  if (deviceCount() < 2) GTEST_SKIP() << "one CUDA device: the split over real GPUs needs two";
+  const RandomSystem s = makeRandomSystem(3000, 21);
+  JacobiOptions options;
+  options.tolerance = 1e-6;
+  const Result<JacobiResult> one = solveJacobiOnDevice(s.f.data(), s.n, s.rho.data(), s.emission.data(), options);
+  options.gpus = 2;
+  options.disableNccl = true;
+  const Result<JacobiResult> split = solveJacobiOnDevice(s.f.data(), s.n, s.rho.data(), s.emission.data(), options);
+  ASSERT_TRUE(one.ok() && split.ok());
+  EXPECT_NE(split.value().exchange.find("peer copies"), std::string::npos) << split.value().exchange;
+  EXPECT_EQ(split.value().radiosity, one.value().radiosity);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // One run on the device machine: validates the GPU traversal against Embree
 // ray by ray and the device Jacobi against a double CPU Jacobi, times both
 // against their baselines (Embree on this host's CPU; the card's copy
-// bandwidth and cuBLAS SGEMM), and prints one table. Exit status 1 when any
-// validation fails, 2 when there is no device. tools/gpu_validate.sh runs it.
+// bandwidth and cuBLAS SGEMM), the raycast form factors traced on the GPU
+// against the CPU raycast method, the multi-GPU Jacobi split (forced on one
+// device, and over real GPUs where there are several), and prints one table.
+// Exit status 1 when any validation fails, 2 when there is no device.
+// tools/gpu_validate.sh runs it.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,7 +24,9 @@
 #include "cuda/ray_sets.h"
 #include "cuda/test_scenes.h"
 #include "cuda/traverse.h"
+#include "bench_table.h"
 #include "device_baselines.h"
+#include "radiosity_bench.h"
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
 #include "raytrace/embree_scene.h"
@@ -28,17 +34,9 @@
 namespace penumbra::cuda {
 namespace {
 
-bool allPassed = true;
-std::vector<std::string> table;
-
-template <class... Args>
-void row(const char* format, Args... args) {
-  char text[512];
-  std::snprintf(text, sizeof(text), format, args...);
-  table.emplace_back(text);
-  std::printf("%s\n", text);
-  std::fflush(stdout);
-}
+using bench::allPassed;
+using bench::row;
+using bench::table;
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -138,15 +136,18 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
            TraceQuery::Any, false);
 }
 
-void jacobiSize(std::size_t n, double copyGbs, bool fullValidation) {
+/// Every precision on one random system: a full solve against the double
+/// reference (error, iterations, convergence history), then 40 iterations back
+/// to back for the timing, against copy bandwidth and cuBLAS SGEMM.
+void jacobiSize(std::size_t n, double copyGbs) {
   const auto start = std::chrono::steady_clock::now();
   const RandomSystem system = makeRandomSystem(n, 1000 + n);
-  // Full solve for the small systems; a fixed number of iterations for the large ones.
-  const int iterations = fullValidation ? 500 : 6;
-  const double tolerance = fullValidation ? 1e-6 : 0.0;
+  const int iterations = 500;
+  const double tolerance = 1e-6;
   const ReferenceSolution reference = solveJacobiReference(system, tolerance, iterations);
   std::string error;
   const double sgemm = measureSgemmMs(n, error);
+  double floatMs = 0.0;
   for (MatrixPrecision p : {MatrixPrecision::Float, MatrixPrecision::Half, MatrixPrecision::BFloat16}) {
     JacobiOptions check;
     check.tolerance = tolerance;
@@ -156,22 +157,31 @@ void jacobiSize(std::size_t n, double copyGbs, bool fullValidation) {
     const Result<JacobiResult> solved = solveJacobiOnDevice(system.f.data(), n, system.rho.data(), system.emission.data(), check);
     if (!solved) { std::printf("error: %s\n", solved.error().message.c_str()); allPassed = false; return; }
     const double relError = relativeL2(solved->radiosity, reference.radiosity);
-    // Timing: 40 iterations back to back, residual only at the first and the last.
+    // The convergence history, iterate by iterate, while far above float rounding.
+    bool sameHistory = std::abs(solved->iterations - reference.iterations) <= 2;
+    for (std::size_t k = 0; k < solved->history.size() && k < reference.history.size(); ++k) {
+      if (reference.history[k] < 1e-4) break;
+      sameHistory = sameHistory && std::abs(solved->history[k] - reference.history[k]) <= 1e-2 * reference.history[k];
+    }
     JacobiOptions timed;
     timed.tolerance = 0.0;
     timed.maxIterations = 40;
-    timed.residualEvery = 1000;
+    timed.residualEvery = 1000;  // the residual at the first and the last iteration only
     timed.precision = p;
     const Result<JacobiResult> t = solveJacobiOnDevice(system.f.data(), n, system.rho.data(), system.emission.data(), timed);
     if (!t) { std::printf("error: %s\n", t.error().message.c_str()); allPassed = false; return; }
+    if (p == MatrixPrecision::Float) floatMs = t->msPerIteration;
     // Bytes: F once, plus B read (3 floats per column) and E, rho, B written per row.
     const double bytes = t->matrixBytes + 3.0 * 4.0 * double(n) * 4.0;
     const double gbs = bytes / (t->msPerIteration * 1e6);
-    const bool ok = p != MatrixPrecision::Float || relError < 1e-5;
+    const bool ok = p != MatrixPrecision::Float || (relError < 1e-5 && sameHistory);
     allPassed = allPassed && ok;
-    row("jacobi n=%-6zu %-5s it=%3d  %8.3f ms/it %8.1f GB/s %5.2f of copy | SGEMM %8.3f ms %5.2fx | rel L2 %.2e %s",
-        n, matrixPrecisionName(p), solved->iterations, t->msPerIteration, gbs, copyGbs > 0 ? gbs / copyGbs : 0.0,
-        sgemm, sgemm > 0 ? sgemm / t->msPerIteration : 0.0, relError, ok ? "ok" : "FAIL");
+    row("jacobi n=%-6zu %-5s it=%3d (ref %3d)  %8.3f ms/it %8.1f GB/s %5.2f of copy | SGEMM %8.3f ms, %5.2fx SGEMM | "
+        "%5.2fx float | rel L2 vs double %.2e%s %s",
+        n, matrixPrecisionName(p), solved->iterations, reference.iterations, t->msPerIteration, gbs,
+        copyGbs > 0 ? gbs / copyGbs : 0.0, sgemm, sgemm > 0 ? sgemm / t->msPerIteration : 0.0,
+        t->msPerIteration > 0 ? floatMs / t->msPerIteration : 0.0, relError,
+        p == MatrixPrecision::Float ? (sameHistory ? ", same history" : ", HISTORY DIFFERS") : "", ok ? "ok" : "FAIL");
   }
   std::printf("  (n=%zu took %.1f s)\n", n, seconds(start));
 }
@@ -199,11 +209,9 @@ int run() {
   std::string error;
   const double copy = measureCopyBandwidth(std::size_t(2) << 30, error);
   row("device copy bandwidth (D2D, 2 GiB, read+write): %.1f GB/s %s", copy, error.c_str());
-  jacobiSize(1024, copy, true);
-  jacobiSize(4096, copy, true);
-  jacobiSize(8192, copy, false);
-  jacobiSize(16384, copy, false);
-  jacobiSize(32768, copy, false);
+  for (std::size_t n : {1024, 4096, 8192, 16384, 32768}) jacobiSize(n, copy);
+  bench::multiGpuJacobiRows();
+  bench::formFactorRows(root ? root : PENUMBRA_SOURCE_DIR);
 
   std::printf("\n==== summary (%.1f s) ====\n", seconds(start));
   for (const std::string& line : table) std::printf("%s\n", line.c_str());

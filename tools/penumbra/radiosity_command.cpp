@@ -13,7 +13,9 @@
 #include "engine/image_io.h"
 #include "engine/scene_loader.h"
 #include "radiosity/display.h"
+#include "radiosity/gpu_solver.h"
 #include "radiosity/pipeline.h"
+#include "radiosity/render_integrators.h"
 #include "tools/penumbra/commands.h"
 
 namespace penumbra::cli {
@@ -24,13 +26,20 @@ struct RadiosityArgs {
   std::optional<std::string> formFactors;
   std::optional<std::string> solver;
   std::string device = "cpu";
+  std::string matrixPrecision = "float";
+  int gpus = 0;
+  int residualEvery = 4;
   std::optional<double> tolerance;
   std::optional<int> maxIterations;
   std::optional<double> maxElementArea;
   std::optional<double> maxElementEdge;
+  std::optional<double> tessellationTolerance;
   std::optional<int> hemicubeResolution;
   std::optional<int> raycastSamples;
   std::optional<std::uint64_t> seed;
+  std::optional<double> adaptiveThreshold;
+  std::optional<int> adaptivePasses;
+  std::optional<int> maxElements;
   std::string reportFile;
   std::string patchesFile;
   std::string matrixFile;
@@ -46,14 +55,15 @@ void applyOverrides(const RadiosityArgs& a, RadiositySettings& s) {
   if (a.maxIterations) s.maxIterations = *a.maxIterations;
   if (a.maxElementArea) s.maxElementArea = *a.maxElementArea;
   if (a.maxElementEdge) s.maxElementEdge = *a.maxElementEdge;
+  if (a.tessellationTolerance) s.tessellationTolerance = *a.tessellationTolerance;
   if (a.hemicubeResolution) s.hemicubeResolution = *a.hemicubeResolution;
   if (a.raycastSamples) s.raycastSamples = *a.raycastSamples;
+  if (a.adaptiveThreshold) s.adaptiveThreshold = *a.adaptiveThreshold;
+  if (a.adaptivePasses) s.adaptivePasses = *a.adaptivePasses;
+  if (a.maxElements) s.maxElements = *a.maxElements;
 }
 
 int runRadiosity(const RadiosityArgs& a) {
-  if (a.device == "cuda")
-    return reportError("--device cuda: the GPU radiosity solver is not part of this build yet; use --device cpu");
-
   Diagnostics diagnostics;
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
   if (!loaded) {
@@ -68,6 +78,10 @@ int runRadiosity(const RadiosityArgs& a) {
   options.seed = a.seed.value_or(scene.render.seed);
   options.keepMatrix = !a.matrixFile.empty();
   options.measureBandwidth = true;
+  options.device = a.device;
+  options.gpu.precision = parseMatrixPrecision(a.matrixPrecision).value_or(cuda::MatrixPrecision::Float);
+  options.gpu.gpus = a.gpus;
+  options.gpu.residualEvery = a.residualEvery;
   Result<RadiosityResult> solved = solveRadiosity(scene, options, diagnostics);
   diagnostics.flush();
   if (!solved) return reportError(solved.error().message);
@@ -82,14 +96,24 @@ int runRadiosity(const RadiosityArgs& a) {
     if (Status s = writeTextAtomically(a.matrixFile, matrixCsv(*r.formFactors)); !s) return reportError(s.message());
 
   if (!a.imageFile.empty()) {
-    // Southwell's ambient term stands in for the light not yet shot.
-    const std::vector<DVec3> shown = displayRadiosity(r.system, r.solution);
-    const Image image = renderRadiosityImage(r.mesh, vertexRadiosity(r.mesh, shown), scene.camera);
+    // The same image as `penumbra render --integrator radiosity`: render()
+    // with the scene's render settings, over this solution (not owned here).
+    RenderOptions renderOptions;
+    renderOptions.settings = scene.render;
+    renderOptions.showProgress = false;
+    Result<RenderOutput> shown = renderRadiositySolution(scene, SharedRadiosity(&r, [](const RadiosityResult*) {}), renderOptions);
+    if (!shown) return reportError(shown.error().message);
+    const Image& image = shown->image;
+    r.stats.set("display.seconds", shown->stats.number("render.seconds"));
     ImageMetadata meta;
     meta.scene = std::filesystem::path(a.scene).filename().string();
-    meta.integrator = "radiosity (z-buffer display)";
-    meta.seed = options.seed;
-    if (Status s = writeImage(a.imageFile, image, meta); !s) return reportError(s.message());
+    meta.integrator = "radiosity";
+    meta.seed = scene.render.seed;
+    meta.spp = scene.render.spp;
+    DisplayOptions display;
+    display.exposure = scene.render.exposure;
+    display.toneMap = scene.render.toneMap;
+    if (Status s = writeImage(a.imageFile, image, meta, display); !s) return reportError(s.message());
     r.stats.set("output.file", a.imageFile);
   }
   r.stats.set("scene.file", a.scene);
@@ -99,6 +123,10 @@ int runRadiosity(const RadiosityArgs& a) {
   fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
              r.mesh.size(), options.settings.formFactors, options.settings.solver, r.solution.iterations,
              r.solution.residual, r.solution.converged ? "" : " (not converged)");
+  if (a.device == "cuda")
+    if (const Stats::Value* exchange = r.stats.find("gpu.exchange"))
+      fmt::print("on {} GPU(s), F in {}; B blocks exchanged by {}\n", std::int64_t(r.stats.number("gpu.count")),
+                 a.matrixPrecision, std::get<std::string>(*exchange));
   return 0;
 }
 
@@ -111,7 +139,16 @@ Runner addRadiosityCommand(CLI::App& app) {
   cmd->add_option("--form-factors", args->formFactors, "Form-factor method")
       ->check(CLI::IsMember({"hemicube", "raycast", "analytic"}));
   cmd->add_option("--solver", args->solver, "Linear solver")->check(CLI::IsMember({"jacobi", "gauss-seidel", "southwell"}));
-  cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--device", args->device,
+                  "cpu or cuda (cuda: the Jacobi solve on the GPUs, and the raycast method's visibility rays)")
+      ->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--matrix-precision", args->matrixPrecision, "How F is stored on the GPU: float, half or bf16")
+      ->check(CLI::IsMember({"float", "half", "bf16"}));
+  cmd->add_option("--gpus", args->gpus, "Split the rows of F over this many GPUs (0: every visible one)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--residual-every", args->residualEvery,
+                  "--device cuda: compute the residual (one --report row) every K iterations")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance", args->tolerance, "Stop at this relative residual ||B - E - rho F B|| / ||B||")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-iterations", args->maxIterations, "Stop after this many iterations (with a warning)")
@@ -120,11 +157,23 @@ Runner addRadiosityCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-element-edge", args->maxElementEdge, "Split patches into elements of at most this edge length (0: no limit)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--tessellation-tolerance", args->tessellationTolerance,
+                  "Mesh analytic shapes and CSG solids into facets within this distance of the surface (0: 1% of each "
+                  "solid's size)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--hemicube-resolution", args->hemicubeResolution, "Pixels along the hemicube's top face (even)")
       ->check(CLI::Range(2, 8192));
   cmd->add_option("--raycast-samples", args->raycastSamples, "Sample pairs per element pair (raycast); visibility rays per point (analytic)")
       ->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--seed", args->seed, "Seed of every random choice (default: the scene's render seed)");
+  cmd->add_option("--adaptive-threshold", args->adaptiveThreshold,
+                  "Split elements whose radiosity differs from a neighbour's by more than this times the mean reflected "
+                  "radiosity, and solve again (0: off)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--adaptive-passes", args->adaptivePasses, "Adaptive split-and-solve passes after the first solve")
+      ->check(CLI::Range(0, 64));
+  cmd->add_option("--max-elements", args->maxElements, "Adaptive subdivision splits no more beyond this many elements")
+      ->check(CLI::Range(1, 1 << 30));
   cmd->add_option("--report", args->reportFile, "Write one CSV row per iteration: iteration,residual,unshot,seconds");
   cmd->add_option("--patches", args->patchesFile, "Write one CSV row per element: id,area,cx,cy,cz,nx,ny,nz,rho_*,e_*,b_*");
   cmd->add_option("--matrix", args->matrixFile, "Write the nonzero form factors as CSV: i,j,f");

@@ -1,0 +1,140 @@
+// The CUDA backend of the wavefront renderer: device memory and one thin
+// kernel per stage (one thread per work item; the work is in
+// cuda/wavefront_stages.h). Each launch is timed with a pair of events; the
+// schedule (cuda/wavefront_driver.h) reads the queue counters back after the
+// stages that fill queues, so every launch knows its size.
+#include <cuda_runtime_api.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cuda/check.h"
+#include "cuda/device.h"
+#include "cuda/device_buffer.h"
+#include "cuda/wavefront_driver.h"
+
+namespace penumbra::cuda {
+
+namespace {
+
+constexpr int kThreadsPerBlock = 128;
+
+template <class Stage>
+__global__ void __launch_bounds__(kThreadsPerBlock) stageKernel(const Stage stage, std::uint32_t count) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < count) stage(i);
+}
+
+class DeviceBackend {
+ public:
+  template <class T>
+  using Buffer = DeviceBuffer<T>;
+
+  DeviceBackend() = default;
+  DeviceBackend(const DeviceBackend&) = delete;
+  DeviceBackend& operator=(const DeviceBackend&) = delete;
+  ~DeviceBackend() {
+    if (start_) CUDA_CHECK_LOG(cudaEventDestroy(start_));
+    if (stop_) CUDA_CHECK_LOG(cudaEventDestroy(stop_));
+  }
+
+  Status init() {
+    CUDA_CHECK(cudaEventCreate(&start_));
+    CUDA_CHECK(cudaEventCreate(&stop_));
+    return {};
+  }
+
+  template <class T>
+  Status reserve(Buffer<T>& b, std::size_t n) {
+    if (b.size() >= n) return {};
+    return b.allocate(n);
+  }
+  template <class T>
+  T* data(Buffer<T>& b) {
+    return b.data();
+  }
+  template <class T>
+  Status copyIn(Buffer<T>& b, const std::vector<T>& host) {
+    if (host.empty()) return {};
+    if (Status s = reserve(b, host.size()); !s) return s;
+    CUDA_CHECK(cudaMemcpy(b.data(), host.data(), host.size() * sizeof(T), cudaMemcpyHostToDevice));
+    return {};
+  }
+  template <class T>
+  Status copyOut(Buffer<T>& b, std::size_t n, std::vector<T>& host) {
+    host.resize(n);
+    if (n == 0) return {};
+    CUDA_CHECK(cudaMemcpy(host.data(), b.data(), n * sizeof(T), cudaMemcpyDeviceToHost));
+    return {};
+  }
+  template <class Stage>
+  Status launch(const char* name, std::uint32_t count, const Stage& stage) {
+    if (count == 0) return {};
+    const unsigned blocks = (count + kThreadsPerBlock - 1) / kThreadsPerBlock;
+    CUDA_CHECK(cudaEventRecord(start_));
+    stageKernel<Stage><<<blocks, kThreadsPerBlock>>>(stage, count);
+    CUDA_CHECK_LAUNCH(stageKernel);
+    CUDA_CHECK(cudaEventRecord(stop_));
+    CUDA_CHECK(cudaEventSynchronize(stop_));
+    float ms = 0.0f;
+    CUDA_CHECK(cudaEventElapsedTime(&ms, start_, stop_));
+    stageMs[name] += double(ms);
+    return {};
+  }
+
+  std::map<std::string, double> stageMs;
+
+ private:
+  cudaEvent_t start_ = nullptr;
+  cudaEvent_t stop_ = nullptr;
+};
+
+/// The scene's arrays on the device, each uploaded once.
+class DeviceScene {
+ public:
+  Status upload(const WavefrontScene& scene) {
+    view_ = bindSceneView(scene, [this](const auto& v) { return place(v); });
+    return status_;
+  }
+  const SceneView& view() const { return view_; }
+
+ private:
+  template <class T>
+  const T* place(const std::vector<T>& host) {
+    if (host.empty() || !status_) return nullptr;
+    auto buffer = std::make_shared<DeviceBuffer<T>>();
+    if (Status s = buffer->upload(host); !s) {
+      status_ = s;
+      return nullptr;
+    }
+    keep_.push_back(buffer);
+    return buffer->data();
+  }
+
+  SceneView view_;
+  Status status_;
+  std::vector<std::shared_ptr<void>> keep_;
+};
+
+}  // namespace
+
+Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene& scene, int device, std::uint32_t y0, std::uint32_t y1,
+                                         std::uint32_t maxPathsPerWave) {
+  if (device < 0 || device >= deviceCount()) return Error{"--device cuda: " + deviceDescription(device)};
+  CUDA_CHECK(cudaSetDevice(device));
+  WavefrontRows rows;
+  rows.y0 = y0;
+  rows.y1 = y1;
+  rows.device = deviceDescription(device);
+  DeviceScene deviceScene;
+  if (Status s = deviceScene.upload(scene); !s) return Error{s.message()};
+  DeviceBackend backend;
+  if (Status s = backend.init(); !s) return Error{s.message()};
+  WavefrontDriver<DeviceBackend> driver(backend, deviceScene.view(), y0, y1, maxPathsPerWave);
+  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return Error{s.message()};
+  return Result<WavefrontRows>(std::move(rows));
+}
+
+}  // namespace penumbra::cuda

@@ -1,0 +1,481 @@
+#pragma once
+// The wavefront renderer's stages, each a function of one work item (a path,
+// a ray of a queue, a tree node, a shadow ray), written once for the kernels
+// (cuda/wavefront.cu wraps each in a one-line kernel) and the host backend
+// (cuda/wavefront_host.cpp runs them in loops).
+//
+// A wave is a batch of pixel samples. Its Whitted ray trees are traced level
+// by level (breadth first) and shaded afterwards, because the CPU walks each
+// tree depth first and draws the area-light random numbers of its nodes in
+// that order: node, reflection subtree, refraction subtree. The tree's shape
+// does not depend on those numbers (only shadows do), so once every level is
+// traced, each node's rank in that order among the nodes that draw numbers
+// is known (two passes over the levels), and its draws start at
+// 4 + 3 * lightSamples * rank of its sample's stream (Pcg32::advance): the
+// same numbers the CPU draws, sample by sample. Shadow-ray results go into a
+// fixed slot per (node, light), and the per-pixel stage sums them in the
+// CPU's order, so the float sums follow the same order too.
+#include <cstdint>
+
+#include "cuda/wavefront_view.h"
+#include "raytrace/media_stack.h"
+#include "raytrace/phong.h"
+
+namespace penumbra::cuda {
+
+/// The CPU's kMaxTreeDepth (raytrace/whitted.cpp); deeper max_depth settings are clamped to it.
+inline constexpr int kWavefrontMaxTreeDepth = 62;
+/// Shadow rays towards a point stop this fraction short of it (raytrace/direct_lighting.cpp).
+inline constexpr float kWavefrontShadowEpsilon = 1e-4f;
+/// raytrace/whitted.cpp's kMaxShadowCrossings.
+inline constexpr int kWavefrontMaxShadowCrossings = 16;
+
+/// A slot in a queue: warp-aggregated on the device (one atomicAdd per warp
+/// and counter: the lanes that reach it together with the same counter share
+/// it), so a queue's counter sees a thirty-second of the traffic.
+PN_HOST_DEVICE inline std::uint32_t atomicIncrement(std::uint32_t* counter) {
+#if defined(__CUDA_ARCH__)
+  const unsigned peers = __match_any_sync(__activemask(), reinterpret_cast<unsigned long long>(counter));
+  const unsigned lane = threadIdx.x & 31u;
+  const unsigned leader = unsigned(__ffs(peers)) - 1u;
+  std::uint32_t base = 0;
+  if (lane == leader) base = atomicAdd(counter, std::uint32_t(__popc(peers)));
+  base = __shfl_sync(peers, base, int(leader));
+  return base + std::uint32_t(__popc(peers & ((1u << lane) - 1u)));
+#else
+  return (*counter)++;  // the host backend runs every stage on one thread
+#endif
+}
+
+/// Counters a wave's stages bump, zeroed before each wave.
+enum WaveCounter : std::uint32_t {
+  kNextQueue = 0,    // rays pushed into the next level's queue
+  kShadowQueue,      // shadow rays emitted by the level being lit
+  kShadowCrossings,  // closest-hit rays of transparent shadows
+  kCutByDepth,
+  kCutByWeight,
+  kWaveCounterCount
+};
+
+/// One pixel sample of the wave.
+struct PathState {
+  Pcg32 rng;           // just after the camera's four draws
+  float filterWeight;
+  std::uint32_t root;  // its camera ray's node in level 0, kNoIndex when the sample is not taken
+};
+
+/// A ray waiting to be traced, with what its node inherits.
+struct RayItem {
+  Ray ray;
+  Rgb weight;
+  std::uint32_t path;
+  MediaStack media;
+};
+
+enum NodeFlags : std::uint32_t { kNodeHit = 1, kNodeLit = 2, kNodeEmits = 4 };
+
+/// A traced tree node: what shading found, and its children in the next level.
+struct NodeRecord {
+  std::uint32_t path;
+  std::uint32_t flags;
+  std::uint32_t reflection;  // index in the next level, kNoIndex
+  std::uint32_t refraction;
+  std::uint32_t subtreeShaded;  // nodes in its subtree (itself included) that draw area-light numbers
+  std::uint32_t rank;           // such nodes before it in the CPU's depth-first order
+  Rgb weight;        // throughput, absorption on the way here included
+  Rgb emission;      // L_e when a front face of an emitter was hit
+  Vec3 p, pError, ng, n, wo;  // the shading point, normals on the viewer's side
+  Rgb diffuse;       // the reflectance the point is lit with (checkerboard resolved)
+  std::uint32_t material;
+};
+
+struct ShadowItem {
+  Ray ray;
+  Rgb contribution;
+  Vec3 target;         // the point aimed at, or the direction for a distant light
+  std::uint32_t slot;  // where the result goes in the level's result array
+  std::uint32_t towardsPoint;
+};
+
+/// Sample s = firstSample + j of pixel p of the rows [y0, y1) is path j * pixels + p.
+struct WaveShape {
+  std::uint32_t y0;
+  std::uint32_t pixels;       // (y1 - y0) * width
+  std::uint32_t firstSample;
+  std::uint32_t samples;      // in this wave
+  const std::uint8_t* refine; // per pixel: take the sample (adaptive rounds); null = every pixel
+};
+
+// ---------------------------------------------------------------- stages
+
+struct GenerateCameraRays {
+  SceneView scene;
+  WaveShape wave;
+  PathState* paths;
+  RayItem* queue;
+  std::uint32_t* counters;
+
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    const std::uint32_t p = i % wave.pixels;
+    const std::uint32_t s = wave.firstSample + i / wave.pixels;
+    PathState& path = paths[i];
+    path.root = kNoIndex;
+    if (wave.refine && !wave.refine[p]) return;
+    const std::uint32_t pixel = wave.y0 * scene.width + p;
+    const std::uint32_t x = pixel % scene.width, y = pixel / scene.width;
+    path.rng = pixelSampleRng(scene.seed, pixel, s);
+    const Ray ray = cameraSampleWf(scene, x, y, s % scene.samplesPerPixel, path.rng, path.filterWeight);
+    const std::uint32_t slot = atomicIncrement(&counters[kNextQueue]);
+    path.root = slot;
+    queue[slot].ray = ray;
+    queue[slot].weight = Rgb(1.0f);
+    queue[slot].path = i;
+    queue[slot].media = MediaStack{};
+  }
+};
+
+struct TraceClosest {
+  SceneView scene;
+  const RayItem* queue;
+  WfHit* hits;
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const { hits[i] = sceneClosestHit(scene, queue[i].ray); }
+};
+
+/// Shades one traced node: emission, the shading point, and for Whitted its
+/// reflected and refracted children, pushed into the next level's queue.
+struct ShadeNodes {
+  SceneView scene;
+  const RayItem* queue;
+  const WfHit* hits;
+  NodeRecord* nodes;
+  int depth;
+  RayItem* next;  // null where no child can be traced (raycast, or depth == maxDepth)
+  std::uint32_t* counters;
+
+  PN_HOST_DEVICE std::uint32_t push(const Ray& ray, const Rgb& weight, std::uint32_t path,
+                                    const MediaStack& media) const {
+    if (maxComponent(weight) <= 0.0f) return kNoIndex;
+    if (depth + 1 > scene.maxDepth) {
+      atomicIncrement(&counters[kCutByDepth]);
+      return kNoIndex;
+    }
+    if (maxComponent(weight) < scene.minWeight) {
+      atomicIncrement(&counters[kCutByWeight]);
+      return kNoIndex;
+    }
+    const std::uint32_t slot = atomicIncrement(&counters[kNextQueue]);
+    next[slot].ray = ray;
+    next[slot].weight = weight;
+    next[slot].path = path;
+    next[slot].media = media;
+    return slot;
+  }
+
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    const RayItem& item = queue[i];
+    NodeRecord& node = nodes[i];
+    node.path = item.path;
+    node.flags = 0;
+    node.reflection = node.refraction = kNoIndex;
+    node.subtreeShaded = 0;
+    node.rank = 0;
+    const WfHit& hit = hits[i];
+    if (!hit.hit()) return;  // the background is black
+    const WfSurface h = surfaceAt(scene, item.ray, hit);
+    const Material& m = scene.materials[h.material];
+    const bool whitted = scene.integrator == WfIntegrator::Whitted;
+
+    Rgb weight = item.weight;
+    const Rgb sigma = item.media.absorption();
+    if (maxComponent(sigma) > 0.0f) {
+      const float distance = h.t * glm::length(item.ray.direction);
+      weight *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
+    }
+    const float side = h.frontFace ? 1.0f : -1.0f;
+    node.flags = kNodeHit;
+    if (h.frontFace && m.isEmissive()) node.flags |= kNodeEmits;
+    // raycast lights every hit with the material as it is; whitted only
+    // diffuse or glossy surfaces, with the checkerboard resolved.
+    if (!whitted || m.hasDiffuse() || m.hasSpecular()) node.flags |= kNodeLit;
+    node.weight = weight;
+    node.emission = m.emission;
+    node.p = h.p;
+    node.pError = h.pError;
+    node.ng = side * h.ng;
+    node.n = side * h.ns;
+    node.wo = -glm::normalize(item.ray.direction);
+    node.diffuse = whitted ? m.diffuseAt(h.p, h.ng) : m.diffuse;
+    node.material = h.material;
+    if (!whitted) return;
+
+    // raytrace/whitted.cpp's children, in its words.
+    const Vec3 d = glm::normalize(item.ray.direction);
+    const Vec3 ngFront = h.ng;
+    Rgb reflectWeight = weight * m.mirror;
+    if (m.hasTransmission()) {
+      const bool entering = h.frontFace;
+      const float etaI = item.media.iorHere(m.ior, entering);
+      const float etaT = item.media.iorBeyond(h.material, m.ior, entering);
+      const float cosI = glm::clamp(-glm::dot(d, node.n), 0.0f, 1.0f);
+      Vec3 t;
+      float f = 1.0f;
+      if (refractDirection(d, node.n, etaI, etaT, t)) {
+        f = fresnelReflectance(scene.fresnel, cosI, etaI, etaT);
+        MediaStack inside = item.media;
+        inside.cross(Medium{h.material, m.ior, m.absorption}, entering);
+        const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, t);
+        node.refraction = push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), item.path, inside);
+      }
+      reflectWeight += weight * f;
+    }
+    if (maxComponent(reflectWeight) > 0.0f) {
+      Vec3 r = reflectDirection(d, node.n);
+      if (glm::dot(r, node.ng) <= 0.0f) r = reflectDirection(d, node.ng);
+      const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, r);
+      node.reflection = push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, item.path, item.media);
+    }
+  }
+};
+
+/// Bottom-up: the shaded nodes of each subtree (children's level already done).
+struct CountShadedSubtrees {
+  NodeRecord* nodes;
+  const NodeRecord* next;  // null for the deepest level
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    NodeRecord& n = nodes[i];
+    std::uint32_t count = (n.flags & kNodeLit) ? 1u : 0u;
+    if (n.reflection != kNoIndex) count += next[n.reflection].subtreeShaded;
+    if (n.refraction != kNoIndex) count += next[n.refraction].subtreeShaded;
+    n.subtreeShaded = count;
+  }
+};
+
+/// Top-down: the children's depth-first ranks (reflection first, as the CPU's stack pops it first).
+struct RankChildren {
+  const NodeRecord* nodes;
+  NodeRecord* next;
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    const NodeRecord& n = nodes[i];
+    const std::uint32_t after = n.rank + ((n.flags & kNodeLit) ? 1u : 0u);
+    std::uint32_t reflected = 0;
+    if (n.reflection != kNoIndex) {
+      next[n.reflection].rank = after;
+      reflected = next[n.reflection].subtreeShaded;
+    }
+    if (n.refraction != kNoIndex) next[n.refraction].rank = after + reflected;
+  }
+};
+
+/// f cos(theta) for light arriving along wi; zero from below either normal.
+PN_HOST_DEVICE inline Rgb reflectedLight(const Material& m, const NodeRecord& n, const Vec3& wi) {
+  const float cosShading = glm::dot(n.n, wi);
+  if (cosShading <= 0.0f || glm::dot(n.ng, wi) <= 0.0f) return Rgb(0.0f);
+  return phongBrdf(m, n.n, n.wo, wi) * cosShading;
+}
+
+/// One shadow ray per (lit node, light), in the CPU's light order; each
+/// slot's result starts at zero and stays so unless its ray gets through.
+struct EmitShadowRays {
+  SceneView scene;
+  const NodeRecord* nodes;
+  const PathState* paths;
+  Rgb* results;
+  ShadowItem* shadows;
+  std::uint32_t* counters;
+
+  PN_HOST_DEVICE void emit(std::uint32_t slot, const NodeRecord& n, const Vec3& wi, const Vec3& target,
+                           bool towardsPoint, const Rgb& c) const {
+    results[slot] = Rgb(0.0f);
+    if (!(maxComponent(c) > 0.0f)) return;
+    const Vec3 origin = offsetRayOrigin(n.p, n.pError, n.ng, wi);
+    const std::uint32_t q = atomicIncrement(&counters[kShadowQueue]);
+    ShadowItem& item = shadows[q];
+    item.ray = towardsPoint ? Ray{origin, 0.0f, target - origin, 1.0f - kWavefrontShadowEpsilon}
+                            : Ray{origin, 0.0f, wi, kInfinity};
+    item.contribution = c;
+    item.target = towardsPoint ? target : wi;
+    item.slot = slot;
+    item.towardsPoint = towardsPoint ? 1u : 0u;
+  }
+
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    const NodeRecord& n = nodes[i];
+    const std::uint32_t slots = scene.shadowSlots();
+    std::uint32_t slot = i * slots;
+    if (!(n.flags & kNodeLit)) {
+      for (std::uint32_t k = 0; k < slots; ++k) results[slot + k] = Rgb(0.0f);
+      return;
+    }
+    Material m = scene.materials[n.material];
+    m.diffuse = n.diffuse;
+    for (std::uint32_t k = 0; k < scene.pointCount; ++k, ++slot) {
+      const PointLight& light = scene.points[k];
+      const Vec3 toLight = light.position - n.p;
+      const float d2 = glm::dot(toLight, toLight);
+      const Vec3 wi = toLight / std::sqrt(d2);
+      emit(slot, n, wi, light.position, true, reflectedLight(m, n, wi) * light.intensity / d2);
+    }
+    for (std::uint32_t k = 0; k < scene.spotCount; ++k, ++slot) {
+      const SpotLight& light = scene.spots[k];
+      const Vec3 toLight = light.position - n.p;
+      const float d2 = glm::dot(toLight, toLight);
+      const Vec3 wi = toLight / std::sqrt(d2);
+      const float falloff = spotFalloffWf(light, glm::dot(light.direction, -wi));
+      emit(slot, n, wi, light.position, true,
+           falloff > 0.0f ? reflectedLight(m, n, wi) * light.intensity * (falloff / d2) : Rgb(0.0f));
+    }
+    for (std::uint32_t k = 0; k < scene.directionalCount; ++k, ++slot) {
+      const DirectionalLight& light = scene.directionals[k];
+      emit(slot, n, -light.direction, Vec3(0.0f), false, reflectedLight(m, n, -light.direction) * light.irradiance);
+    }
+    const std::uint32_t samples = scene.areaSamples();
+    if (samples == 0) return;
+    Pcg32 rng = paths[n.path].rng;
+    rng.advance(std::uint64_t(scene.drawsPerShadedPoint()) * n.rank);
+    const float perSample = 1.0f / float(samples);
+    for (std::uint32_t k = 0; k < samples; ++k, ++slot) {
+      const float uSelect = rng.nextFloat();
+      const float ux = rng.nextFloat();
+      const float uy = rng.nextFloat();
+      WfLightSample ls;
+      if (!sampleAreaLight(scene, n.p, uSelect, Vec2(ux, uy), ls)) {
+        results[slot] = Rgb(0.0f);
+        continue;
+      }
+      const Vec3 wi = glm::normalize(ls.p - n.p);
+      emit(slot, n, wi, ls.p, true, reflectedLight(m, n, wi) * ls.radiance * (perSample / ls.pdf));
+    }
+  }
+
+  /// raytrace/direct_lighting.cpp's spotFalloff (defined in a .cpp there).
+  PN_HOST_DEVICE static float spotFalloffWf(const SpotLight& spot, float cosTheta) {
+    if (cosTheta >= spot.cosFalloffStart) return 1.0f;
+    if (cosTheta <= spot.cosCutoff) return 0.0f;
+    const float t = (cosTheta - spot.cosCutoff) / (spot.cosFalloffStart - spot.cosCutoff);
+    return t * t * (3.0f - 2.0f * t);
+  }
+};
+
+/// Any-hit first; a blocked ray of a scene with glass then walks its
+/// crossings as raytrace/whitted.cpp's crossings() does (transparent shadows).
+struct TraceShadowRays {
+  SceneView scene;
+  const ShadowItem* shadows;
+  Rgb* results;
+  std::uint32_t* counters;
+
+  PN_HOST_DEVICE Rgb crossings(const ShadowItem& s) const {
+    if (!scene.anyTransmissive) return Rgb(0.0f);
+    Rgb t(1.0f);
+    Vec3 entry(0.0f);
+    Vec3 origin = s.ray.origin;
+    for (int crossing = 0; crossing < kWavefrontMaxShadowCrossings; ++crossing) {
+      const Ray ray = s.towardsPoint ? Ray{origin, 0.0f, s.target - origin, 1.0f - kWavefrontShadowEpsilon}
+                                     : Ray{origin, 0.0f, s.target, kInfinity};
+      atomicIncrement(&counters[kShadowCrossings]);
+      const WfHit hit = sceneClosestHit(scene, ray);
+      if (!hit.hit()) return t;
+      const WfSurface h = surfaceAt(scene, ray, hit);
+      const Material& m = scene.materials[h.material];
+      if (!m.hasTransmission()) return Rgb(0.0f);
+      const bool entering = h.frontFace;
+      const float cosI = std::fabs(glm::dot(glm::normalize(ray.direction), h.ns));
+      const float f = entering ? fresnelReflectance(scene.fresnel, cosI, 1.0f, m.ior)
+                               : fresnelReflectance(scene.fresnel, cosI, m.ior, 1.0f);
+      t *= m.transmission * (1.0f - f);
+      if (entering) {
+        entry = h.p;
+      } else if (maxComponent(m.absorption) > 0.0f) {
+        const float distance = crossing > 0 ? glm::length(h.p - entry) : 0.0f;
+        t *= Rgb(std::exp(-m.absorption.x * distance), std::exp(-m.absorption.y * distance),
+                 std::exp(-m.absorption.z * distance));
+      }
+      if (maxComponent(t) <= 0.0f) return t;
+      origin = offsetRayOrigin(h.p, h.pError, h.ng, ray.direction);
+    }
+    return Rgb(0.0f);
+  }
+
+  PN_HOST_DEVICE void operator()(std::uint32_t i) const {
+    const ShadowItem& s = shadows[i];
+    if (!sceneAnyHit(scene, s.ray)) results[s.slot] = s.contribution;
+    else if (scene.anyTransmissive) results[s.slot] = s.contribution * crossings(s);
+  }
+};
+
+/// Per pixel: each of the wave's samples summed over its tree in the CPU's
+/// depth-first order, then added to the film in order of the sample index.
+struct AccumulateSamples {
+  SceneView scene;
+  WaveShape wave;
+  const PathState* paths;
+  NodeRecord* const* levels;   // per tree level
+  Rgb* const* results;         // per tree level, shadowSlots() per node
+  int levelCount;
+  DVec3* weightedSum;          // per pixel of the rows
+  double* weightSum;
+  float* lowLuminance;         // per pixel, over the first round (adaptive sampling)
+  float* highLuminance;
+  std::uint32_t* rejected;     // per pixel: samples with NaN or infinite radiance or weight
+
+  PN_HOST_DEVICE Rgb raycastRadiance(std::uint32_t root) const {
+    const NodeRecord& n = levels[0][root];
+    Rgb radiance(0.0f);
+    if (!(n.flags & kNodeHit)) return radiance;
+    if (n.flags & kNodeEmits) radiance += n.emission;
+    const std::uint32_t slots = scene.shadowSlots();
+    for (std::uint32_t k = 0; k < slots; ++k) radiance += results[0][root * slots + k];
+    return radiance;
+  }
+
+  PN_HOST_DEVICE Rgb whittedRadiance(std::uint32_t root) const {
+    constexpr int kStack = kWavefrontMaxTreeDepth + 2;
+    std::uint32_t stackLevel[kStack], stackNode[kStack];
+    int size = 0;
+    stackLevel[size] = 0;
+    stackNode[size++] = root;
+    const std::uint32_t slots = scene.shadowSlots();
+    Rgb radiance(0.0f);
+    while (size > 0) {
+      --size;
+      const std::uint32_t level = stackLevel[size], index = stackNode[size];
+      const NodeRecord& n = levels[level][index];
+      if (!(n.flags & kNodeHit)) continue;
+      if (n.flags & kNodeEmits) radiance += n.weight * n.emission;
+      if (n.flags & kNodeLit) {
+        Rgb direct(0.0f);
+        for (std::uint32_t k = 0; k < slots; ++k) direct += results[level][index * slots + k];
+        radiance += n.weight * (direct + scene.ambient * n.diffuse);
+      }
+      if (n.refraction != kNoIndex && size < kStack) {
+        stackLevel[size] = level + 1;
+        stackNode[size++] = n.refraction;
+      }
+      if (n.reflection != kNoIndex && size < kStack) {
+        stackLevel[size] = level + 1;
+        stackNode[size++] = n.reflection;
+      }
+    }
+    return radiance;
+  }
+
+  PN_HOST_DEVICE void operator()(std::uint32_t p) const {
+    for (std::uint32_t j = 0; j < wave.samples; ++j) {
+      const PathState& path = paths[j * wave.pixels + p];
+      if (path.root == kNoIndex) continue;
+      const Rgb radiance =
+          scene.integrator == WfIntegrator::Whitted ? whittedRadiance(path.root) : raycastRadiance(path.root);
+      const float lum = luminance(radiance);
+      lowLuminance[p] = glm::min(lowLuminance[p], lum);
+      highLuminance[p] = glm::max(highLuminance[p], lum);
+      if (!isFinite(radiance) || !std::isfinite(path.filterWeight)) {
+        ++rejected[p];
+        continue;
+      }
+      weightedSum[p] += DVec3(radiance) * double(path.filterWeight);
+      weightSum[p] += double(path.filterWeight);
+    }
+  }
+};
+
+}  // namespace penumbra::cuda

@@ -1,0 +1,87 @@
+// The wavefront renderer's CUDA backend: the shipped scenes against
+// raytrace's render() and against the host backend (the same stage
+// functions on the CPU). Skips without a device.
+#include <gtest/gtest.h>
+
+#include "cuda/device.h"
+#include "cuda/wavefront.h"
+#include "wavefront_reference.h"
+
+namespace penumbra::cuda {
+namespace {
+
+#define SKIP_WITHOUT_CUDA_DEVICE()                                                          \
+  if (deviceCount() == 0) GTEST_SKIP() << "no CUDA device: " << deviceDescription(0)      \
+                                       << "; the device tests run on a machine with a GPU"
+
+struct SceneCase {
+  const char* file;
+  const char* integrator;  // nullptr: the scene's own
+  int width;
+  int spp;
+};
+
+void expectDeviceMatches(const SceneCase& c) {
+  RenderSettings settings;
+  const Scene scene = loadTestScene(c.file, c.width, c.spp, settings);
+  if (c.integrator) settings.integrator = c.integrator;
+  const Image cpu = renderOnCpu(scene, settings);
+  GpuRenderOptions hostOptions;
+  hostOptions.backend = GpuBackend::Host;
+  const Result<GpuRenderOutput> host = renderOnGpu(scene, settings, hostOptions);
+  ASSERT_TRUE(host.ok()) << host.error().message;
+  const Result<GpuRenderOutput> device = renderOnGpu(scene, settings, GpuRenderOptions{});
+  ASSERT_TRUE(device.ok()) << device.error().message;
+  const Image& image = device.value().image;
+  ASSERT_EQ(image.width, cpu.width);
+  ASSERT_EQ(image.height, cpu.height);
+  const double vsCpu = psnr(cpu, image);
+  const double vsHost = psnr(host.value().image, image);
+  EXPECT_GE(vsCpu, 40.0) << c.file;
+  // The same stages; only FMA contraction and the kernels' math library differ.
+  EXPECT_GE(vsHost, 50.0) << c.file;
+  const Stats& stats = device.value().stats;
+  EXPECT_EQ(stats.number("rays.primary"), host.value().stats.number("rays.primary"));
+  EXPECT_GT(stats.number("gpu.kernel_ms.trace_primary"), 0.0);
+  std::printf("[ device ] %s %s %dx%d %d spp: PSNR %.1f dB vs CPU, %.1f dB vs host backend "
+              "(%zu pixels differ from host by > 1e-3); %.3f ms in kernels, primary %.0f Mrays/s\n",
+              c.file, settings.integrator.c_str(), image.width, image.height, c.spp, vsCpu, vsHost,
+              differingPixels(host.value().image, image, 1e-3), stats.number("gpu.kernel_ms_total"),
+              stats.number("rays.primary_mrays_per_second"));
+}
+
+TEST(WavefrontDevice, WhittedSceneMatchesCpuAndHost) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectDeviceMatches({"whitted.json", nullptr, 160, 4});
+}
+
+TEST(WavefrontDevice, CornellBoxRaycastMatchesCpuAndHost) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectDeviceMatches({"cornell-box.json", "raycast", 128, 4});
+}
+
+TEST(WavefrontDevice, CornellBoxWhittedMatchesCpuAndHost) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectDeviceMatches({"cornell-box.json", "whitted", 128, 4});
+}
+
+TEST(WavefrontDevice, CornellGlassMatchesCpuAndHost) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectDeviceMatches({"cornell-glass.json", nullptr, 128, 4});
+}
+
+TEST(WavefrontDevice, ManyWavesGiveTheImageOfOne) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  RenderSettings settings;
+  const Scene scene = loadTestScene("cornell-glass.json", 64, 4, settings);
+  const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
+  GpuRenderOptions small;
+  small.maxPathsPerWave = 1000;  // one sample of every pixel per wave
+  const Result<GpuRenderOutput> many = renderOnGpu(scene, settings, small);
+  ASSERT_TRUE(one.ok() && many.ok());
+  EXPECT_EQ(many.value().stats.number("render.waves"), 4);
+  EXPECT_EQ(psnr(one.value().image, many.value().image), INFINITY);
+}
+
+}  // namespace
+}  // namespace penumbra::cuda
