@@ -1,10 +1,23 @@
 penumbra_library(engine
   PUBLIC_DEPS glm::glm
-  PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt assimp::assimp TBB::tbb)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt assimp::assimp TBB::tbb ${CMAKE_DL_LIBS})
 target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
+
+# OpenImageIO lives in a plugin that the engine loads on first use
+# (engine/oiio_plugin.h says why); the engine itself does not link it.
 if(PENUMBRA_OPENIMAGEIO)
-  target_link_libraries(penumbra_engine PRIVATE OpenImageIO::OpenImageIO)
+  add_library(penumbra_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/oiio/plugin.cpp)
+  target_include_directories(penumbra_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(penumbra_oiio PRIVATE glm::glm OpenImageIO::OpenImageIO fmt::fmt)
+  target_compile_definitions(penumbra_oiio PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
+  set_target_properties(penumbra_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden)
+  penumbra_warnings(penumbra_oiio)
+  add_dependencies(penumbra_engine penumbra_oiio)
   target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_HAS_OPENIMAGEIO=1)
+  target_compile_definitions(penumbra_engine PRIVATE
+    PENUMBRA_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:penumbra_oiio>"
+    PENUMBRA_OIIO_PLUGIN_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra/$<TARGET_FILE_NAME:penumbra_oiio>")
+  install(TARGETS penumbra_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra)
 else()
   target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_HAS_OPENIMAGEIO=0)
 endif()

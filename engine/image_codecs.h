@@ -1,11 +1,13 @@
 #pragma once
 // The encoders and decoders behind engine/image_io.h, internal to the engine.
 // PFM is ours (image_pfm.cpp) and always there; the other formats go through
-// OpenImageIO (image_oiio.cpp), which a build may leave out
-// (-DPENUMBRA_OPENIMAGEIO=OFF): OpenImageIO and its plugins are ~400 shared
-// libraries, too many to carry to a machine that has none of them (the GPU
-// machine), and an embedding program that only writes PFM need not pay for them.
+// OpenImageIO in a plugin loaded on first use (engine/oiio_plugin.h), which a
+// build may leave out (-DPENUMBRA_OPENIMAGEIO=OFF): OpenImageIO and its
+// plugins are ~260 shared libraries, too many to carry to a machine that has
+// none of them (the GPU machine), and a program that only writes PFM need
+// not pay for loading them.
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -19,8 +21,11 @@ using Bytes = std::vector<unsigned char>;
 
 enum class FileFormat { Exr, Hdr, Pfm, Png, Jpeg };
 
-/// Whether this build can encode and decode the formats other than PFM.
+/// Whether the formats other than PFM can be encoded and decoded: the build
+/// has OpenImageIO and its plugin loads. Loads the plugin on the first call.
 bool haveOpenImageIO();
+/// Why not, when haveOpenImageIO() is false: one sentence with the fix.
+std::string openImageIOProblem();
 
 /// The Portable Float Map of `image` (bottom row first, little-endian).
 Bytes encodePfm(const Image& image);

@@ -178,9 +178,8 @@ Status writeImage(const fs::path& file, const Image& image, const ImageMetadata&
                              supportedImageExtensions())};
   }
   if (format->format != FileFormat::Pfm && !image_codecs::haveOpenImageIO()) {
-    return Error{fmt::format("cannot write '{}': this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF); "
-                             "write .pfm, or rebuild with -DPENUMBRA_OPENIMAGEIO=ON",
-                             file.string())};
+    return Error{fmt::format("cannot write '{}': {}; write .pfm instead", file.string(),
+                             image_codecs::openImageIOProblem())};
   }
   // The conversion buffer and the encoded file, held at once.
   const int bytesPerChannel = isDisplayReferred(format->format) ? 2 : 8;
@@ -218,16 +217,13 @@ Result<Image> readImage(const fs::path& file) {
   if (!fs::exists(file, ec)) return cannotRead("no such file");
   if (fs::is_directory(file, ec)) return cannotRead("it is a folder");
 
+  // PFM is ours, so reading one never loads the OpenImageIO plugin.
   const FormatEntry* format = formatOf(file);
-  // Our own PFM reader when OpenImageIO is absent; with it, OpenImageIO
-  // reads every format, PFM included, so both paths are exercised by tests.
-  Result<Image> read = !image_codecs::haveOpenImageIO() && format && format->format == FileFormat::Pfm
-                           ? image_codecs::decodePfm(file)
+  Result<Image> read = format && format->format == FileFormat::Pfm ? image_codecs::decodePfm(file)
                        : image_codecs::haveOpenImageIO()
                            ? image_codecs::decodeWithOiio(file)
-                           : Result<Image>(Error{"this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF), so it "
-                                                 "reads only .pfm; convert the file or rebuild with "
-                                                 "-DPENUMBRA_OPENIMAGEIO=ON"});
+                           : Result<Image>(Error{image_codecs::openImageIOProblem() +
+                                                 "; only .pfm can be read without it"});
   if (!read) return cannotRead(read.error().message);
   return read;
 }

@@ -21,9 +21,11 @@ endfunction()
 # A build without OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF, the GPU machine's) builds only the
 # CUDA tests: the other suites write and read PNG and EXR files.
 if(PENUMBRA_OPENIMAGEIO)
-  penumbra_test_suite(engine penumbra::engine nlohmann_json::nlohmann_json)
+  # The engine loads OpenImageIO as a plugin; tests that read files with it
+  # as an independent reference link it themselves.
+  penumbra_test_suite(engine penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
   penumbra_test_suite(csg penumbra::csg)
-  penumbra_test_suite(raytrace penumbra::raytrace embree TBB::tbb)
+  penumbra_test_suite(raytrace penumbra::raytrace embree TBB::tbb OpenImageIO::OpenImageIO)
   penumbra_test_suite(radiosity penumbra::radiosity TBB::tbb)
   penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 endif()

@@ -1,9 +1,5 @@
-// The formats other than PFM, through OpenImageIO; without it (a build with
-// -DPENUMBRA_OPENIMAGEIO=OFF) each entry says so, and image_io.cpp refuses
-// those formats before it gets here.
-#include "engine/image_codecs.h"
-
-#if PENUMBRA_HAS_OPENIMAGEIO
+// The formats other than PFM, through OpenImageIO: the plugin module that
+// the engine loads on first use (engine/oiio_plugin.h says why).
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
@@ -12,12 +8,9 @@
 #include <cctype>
 
 #include "engine/color.h"
-#endif
+#include "engine/oiio_plugin.h"
 
 namespace penumbra::image_codecs {
-
-#if PENUMBRA_HAS_OPENIMAGEIO
-
 namespace {
 
 static_assert(sizeof(Rgb) == 3 * sizeof(float), "pixels are handed to OpenImageIO as packed float triples");
@@ -72,18 +65,14 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-}  // namespace
-
-bool haveOpenImageIO() { return true; }
-
-Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const ImageMetadata& metadata,
+Result<Bytes> encodeLinear(FileFormat format, const Image& image, const ImageMetadata& metadata,
                                    bool halfFloat) {
   OIIO::ImageSpec spec(image.width, image.height, 3, halfFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
   addMetadata(spec, metadata);
   return encode(format, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
 }
 
-Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, const unsigned char* srgb,
+Result<Bytes> encodeDisplay(FileFormat format, int width, int height, const unsigned char* srgb,
                                     const ImageMetadata& metadata) {
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
@@ -92,7 +81,8 @@ Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, co
   return encode(format, spec, OIIO::TypeDesc::UINT8, srgb);
 }
 
-Result<Image> decodeWithOiio(const std::filesystem::path& file) {
+Result<Image> decode(const std::filesystem::path& file,
+                     Status (*checkFits)(std::int64_t, std::int64_t, int, int)) {
   // PFM stores the bottom row first; OpenImageIO flips it only when asked in
   // later versions, and by default in 2.4.
   OIIO::ImageSpec config;
@@ -103,7 +93,7 @@ Result<Image> decodeWithOiio(const std::filesystem::path& file) {
   const int channels = spec.nchannels;
   if (spec.deep) return Error{"deep images are not supported"};
   if (channels < 1) return Error{"the file has no channels"};
-  if (Status s = checkBufferFits(spec.width, spec.height, channels, int(sizeof(float))); !s) return Error{s.message()};
+  if (Status s = checkFits(spec.width, spec.height, channels, int(sizeof(float))); !s) return Error{s.message()};
 
   try {
     std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));
@@ -128,19 +118,11 @@ Result<Image> decodeWithOiio(const std::filesystem::path& file) {
   }
 }
 
-#else  // no OpenImageIO in this build
+constexpr OiioPluginTable kTable{kOiioPluginAbi, &encodeLinear, &encodeDisplay, &decode};
 
-namespace {
-Error noOpenImageIO() { return Error{"this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF)"}; }
 }  // namespace
-
-bool haveOpenImageIO() { return false; }
-Result<Bytes> encodeLinearWithOiio(FileFormat, const Image&, const ImageMetadata&, bool) { return noOpenImageIO(); }
-Result<Bytes> encodeDisplayWithOiio(FileFormat, int, int, const unsigned char*, const ImageMetadata&) {
-  return noOpenImageIO();
-}
-Result<Image> decodeWithOiio(const std::filesystem::path&) { return noOpenImageIO(); }
-
-#endif
-
 }  // namespace penumbra::image_codecs
+
+extern "C" __attribute__((visibility("default"))) const penumbra::image_codecs::OiioPluginTable* penumbra_oiio_plugin() {
+  return &penumbra::image_codecs::kTable;
+}

@@ -1,0 +1,94 @@
+// Finds and loads the OpenImageIO plugin once, on first use, and forwards
+// the codec calls to it (engine/oiio_plugin.h says why it is a plugin).
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "engine/oiio_plugin.h"
+
+namespace penumbra::image_codecs {
+namespace {
+
+struct LoadedPlugin {
+  const OiioPluginTable* table = nullptr;
+  std::string problem;  // why there is no table
+};
+
+/// Where the plugin may be, most specific first: the environment, this
+/// build's tree, the installed library folder.
+std::vector<std::string> candidatePaths() {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("PENUMBRA_OIIO_PLUGIN"); env && *env) paths.emplace_back(env);
+#ifdef PENUMBRA_OIIO_PLUGIN_BUILD_PATH
+  paths.emplace_back(PENUMBRA_OIIO_PLUGIN_BUILD_PATH);
+#endif
+#ifdef PENUMBRA_OIIO_PLUGIN_INSTALL_PATH
+  paths.emplace_back(PENUMBRA_OIIO_PLUGIN_INSTALL_PATH);
+#endif
+  return paths;
+}
+
+LoadedPlugin load() {
+  LoadedPlugin plugin;
+#if !PENUMBRA_HAS_OPENIMAGEIO
+  plugin.problem = "this build has no OpenImageIO (PENUMBRA_OPENIMAGEIO=OFF)";
+  return plugin;
+#else
+  std::string tried;
+  for (const std::string& path : candidatePaths()) {
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      tried += fmt::format("\n  {}: {}", path, ::dlerror());
+      continue;
+    }
+    using Entry = const OiioPluginTable* (*)();
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "penumbra_oiio_plugin"));
+    const OiioPluginTable* table = entry ? entry() : nullptr;
+    if (!table || table->abi != kOiioPluginAbi) {
+      tried += fmt::format("\n  {}: not a penumbra OpenImageIO plugin of this version", path);
+      continue;
+    }
+    plugin.table = table;  // kept loaded for the life of the process
+    return plugin;
+  }
+  plugin.problem = fmt::format("the OpenImageIO plugin (libpenumbra_oiio.so) could not be loaded; "
+                               "set PENUMBRA_OIIO_PLUGIN to its path. Tried:{}",
+                               tried.empty() ? std::string(" nothing") : tried);
+  return plugin;
+#endif
+}
+
+const LoadedPlugin& plugin() {
+  static const LoadedPlugin loaded = load();  // thread-safe, once
+  return loaded;
+}
+
+}  // namespace
+
+bool haveOpenImageIO() { return plugin().table != nullptr; }
+
+std::string openImageIOProblem() { return plugin().problem; }
+
+Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const ImageMetadata& metadata,
+                                   bool halfFloat) {
+  if (!haveOpenImageIO()) return Error{openImageIOProblem()};
+  return plugin().table->encodeLinear(format, image, metadata, halfFloat);
+}
+
+Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, const unsigned char* srgb,
+                                    const ImageMetadata& metadata) {
+  if (!haveOpenImageIO()) return Error{openImageIOProblem()};
+  return plugin().table->encodeDisplay(format, width, height, srgb, metadata);
+}
+
+Result<Image> decodeWithOiio(const std::filesystem::path& file) {
+  if (!haveOpenImageIO()) return Error{openImageIOProblem()};
+  return plugin().table->decode(file, &checkBufferFits);
+}
+
+}  // namespace penumbra::image_codecs
