@@ -4,16 +4,13 @@
 #include <cmath>
 
 #include "cuda/wavefront_stages.h"
-#include "engine/polygon_triangulate.h"
-#include "engine/sampling.h"
+#include "raytrace/area_light_emitters.h"
+#include "raytrace/filter_table.h"
+#include "raytrace/render_checks.h"
 
 namespace penumbra::cuda {
 
 namespace {
-
-constexpr int kMaxResolution = 1 << 16;  // raytrace/renderer.cpp's limits
-constexpr int kMaxSpp = 1 << 20;
-constexpr int kAdaptiveRounds = 4;       // raytrace/whitted.cpp
 
 Status checkSupported(const Scene& scene, const RenderSettings& settings) {
   if (settings.integrator != "raycast" && settings.integrator != "whitted")
@@ -27,110 +24,21 @@ Status checkSupported(const Scene& scene, const RenderSettings& settings) {
       return Error{"--device cuda does not render image textures yet: material \"" +
                    (i < scene.materialNames.size() ? scene.materialNames[i] : std::to_string(i)) +
                    "\"; use --device cpu"};
-  const Camera& c = scene.camera;
-  if (c.width < 1 || c.height < 1 || c.width > kMaxResolution || c.height > kMaxResolution)
-    return Error{"the camera's resolution is " + std::to_string(c.width) + " x " + std::to_string(c.height) +
-                 "; each side must be between 1 and " + std::to_string(kMaxResolution) + " pixels"};
-  if (settings.spp < 1 || settings.spp > kMaxSpp)
-    return Error{"spp is " + std::to_string(settings.spp) + "; it must be between 1 and " + std::to_string(kMaxSpp)};
-  if (settings.lightSamples < 0)
-    return Error{"light_samples is " + std::to_string(settings.lightSamples) + "; it must be 0 or more"};
-  if (!(settings.filterRadius > 0.0f) || !std::isfinite(settings.filterRadius))
-    return Error{"the filter's radius is " + std::to_string(settings.filterRadius) +
-                 "; it must be a positive number of pixels (1.5 is usual)"};
+  // The limits raytrace's render() checks, with its messages.
+  if (Status s = checkRenderSettings(scene, settings); !s) return s;
+  if (Status s = checkFilterRadius(settings.filter, settings.filterRadius); !s) return s;
   if (settings.fresnel != "exact" && settings.fresnel != "schlick")
     return Error{"fresnel is \"" + settings.fresnel + "\"; it must be exact or schlick"};
   return {};
 }
 
-/// Filter::tabulate of raytrace/filter.cpp, the same operations in the same
-/// order, so the table (and every filter weight) is the CPU's bit for bit.
-void tabulateFilter(WfFilter& filter, std::vector<float>& bins, std::vector<float>& cdf) {
-  constexpr int kBins = WfFilter::kBins;
-  const float radius = filter.radius;
-  const float h = 2.0f * radius / float(kBins);
-  bins.resize(kBins);
-  double absSum = 0.0, integral = 0.0;
-  constexpr int kSub = 16;
-  for (int i = 0; i < kBins; ++i) {
-    const float x0 = -radius + float(i) * h;
-    bins[std::size_t(i)] = (std::fabs(filter.evaluate1D(x0)) + 4.0f * std::fabs(filter.evaluate1D(x0 + 0.5f * h)) +
-                            std::fabs(filter.evaluate1D(x0 + h))) / 6.0f;
-    absSum += bins[std::size_t(i)];
-    for (int k = 0; k < kSub; ++k) integral += double(filter.evaluate1D(x0 + (float(k) + 0.5f) * h / kSub)) * h / kSub;
-  }
-  cdf = buildCdf(bins);
-  filter.binWeightScale = float(double(h) * absSum / integral);
-}
-
-/// raytrace/area_lights.cpp's worldShapeArea.
-float worldShapeArea(const Shape& shape, const Transform& worldFromObject) {
-  const float objectArea = shapeArea(shape);
-  if (worldFromObject.isIdentity()) return objectArea;
-  float sum = 0.0f;
-  for (int i = 0; i < 16; ++i) {
-    const AreaSample s = sampleShapeArea(shape, Vec2((float(i % 4) + 0.5f) / 4.0f, (float(i / 4) + 0.5f) / 4.0f));
-    sum += worldFromObject.areaScale(glm::normalize(s.normal));
-  }
-  return objectArea * sum / 16.0f;
-}
-
-void addTriangleEmitter(std::vector<WfEmitter>& out, const Vec3& p0, const Vec3& p1, const Vec3& p2,
-                        const Vec3& frontNormal, const Rgb& radiance) {
-  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const float area = 0.5f * glm::length(glm::cross(e1, e2));
-  if (!(area > 0.0f) || !isFinite(frontNormal)) return;
-  out.push_back({radiance, p0, e1, e2, frontNormal, area, kNoIndex});
-}
-
-/// AreaLights::build: emissive mesh triangles, then polygons, then shapes, chosen by power.
+/// AreaLights::build's emitters, in its order.
 void buildEmitters(const Scene& scene, WavefrontScene& out) {
-  const std::vector<Material>& materials = scene.materials;
-  auto emissive = [&](MaterialId id) { return id < materials.size() && materials[id].isEmissive(); };
-  for (const MeshInstance& mi : scene.meshInstances) {
-    if (mi.mesh >= scene.meshes.size()) continue;
-    const TriangleMesh& mesh = scene.meshes[mi.mesh];
-    const bool identity = mi.worldFromObject.isIdentity();
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-      const MaterialId id = mesh.faceMaterials.empty() ? mi.material : mesh.faceMaterials[t];
-      if (!emissive(id)) continue;
-      const Vec3& a = mesh.positions[mesh.indices[3 * t]];
-      const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
-      const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
-      const Vec3 objectNormal = glm::cross(b - a, c - a);
-      const Vec3 n = glm::normalize(identity ? objectNormal : mi.worldFromObject.normal(objectNormal));
-      if (identity) addTriangleEmitter(out.emitters, a, b, c, n, materials[id].emission);
-      else
-        addTriangleEmitter(out.emitters, mi.worldFromObject.point(a), mi.worldFromObject.point(b),
-                           mi.worldFromObject.point(c), n, materials[id].emission);
-    }
-  }
-  for (const Polygon& polygon : scene.polygons) {
-    if (!emissive(polygon.material) || polygon.vertices.size() < 3) continue;
-    const Vec3 n = polygon.normal();
-    for (const TriangleIndices& tri : triangulatePolygon(polygon.vertices))
-      addTriangleEmitter(out.emitters, polygon.vertices[tri[0]], polygon.vertices[tri[1]], polygon.vertices[tri[2]],
-                         n, materials[polygon.material].emission);
-  }
-  for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
-    const ShapeInstance& s = scene.shapes[i];
-    if (!emissive(s.material)) continue;
-    if (s.shape.kind == ShapeKind::Plane) {
-      ++out.planeEmitters;
-      continue;
-    }
-    WfEmitter e{materials[s.material].emission, Vec3(0.0f), Vec3(0.0f), Vec3(0.0f), Vec3(0.0f),
-                worldShapeArea(s.shape, s.worldFromObject), std::uint32_t(i)};
-    if (e.area > 0.0f && std::isfinite(e.area)) out.emitters.push_back(e);
-  }
-  std::vector<float> weights;
-  weights.reserve(out.emitters.size());
-  for (const WfEmitter& e : out.emitters) {
-    const Rgb power = kPi * e.area * e.radiance;
-    weights.push_back(power.x + power.y + power.z);
-  }
-  out.emitterCdf = buildCdf(weights);
-  out.settings.emitterTotal = cdfTotal(weights);
+  AreaEmitterSet set = gatherAreaEmitters(scene);
+  out.emitters = std::move(set.emitters);
+  out.emitterCdf = std::move(set.cdf);
+  out.settings.emitterTotal = set.totalWeight;
+  out.planeEmitters = std::uint32_t(set.planes);
 }
 
 /// A unit normal, or zero for a sliver (surfaceAt then faces it towards the ray, as EmbreeScene's unitOr does).
@@ -182,13 +90,6 @@ Status buildTriangles(const Scene& scene, WavefrontScene& out) {
 
 }  // namespace
 
-std::uint32_t squareSampleCountWf(int spp) {
-  std::uint32_t side = std::uint32_t(std::ceil(std::sqrt(double(spp))));
-  while (side * side < std::uint32_t(spp)) ++side;
-  while (side > 1 && (side - 1) * (side - 1) >= std::uint32_t(spp)) --side;
-  return side * side;
-}
-
 Result<WavefrontScene> prepareWavefrontScene(const Scene& scene, const RenderSettings& settings) {
   if (Status s = checkSupported(scene, settings); !s) return Error{s.message()};
   WavefrontScene out;
@@ -209,16 +110,20 @@ Result<WavefrontScene> prepareWavefrontScene(const Scene& scene, const RenderSet
   SceneView& v = out.settings;
   v.filter.kind = settings.filter;
   v.filter.radius = settings.filterRadius;
-  if (settings.filter == FilterKind::Gaussian || settings.filter == FilterKind::Mitchell)
-    tabulateFilter(v.filter, out.filterBins, out.filterCdf);
+  if (isTabulatedFilter(settings.filter)) {
+    FilterTable table = tabulateFilter(settings.filter, settings.filterRadius);
+    out.filterBins = std::move(table.binValues);
+    out.filterCdf = std::move(table.cdf);
+    v.filter.binWeightScale = table.binWeightScale;
+  }
   v.camera = CameraFrame(scene.camera);
   v.seed = settings.seed;
   v.width = std::uint32_t(scene.camera.width);
   v.height = std::uint32_t(scene.camera.height);
-  v.samplesPerPixel = squareSampleCountWf(settings.spp);
+  v.samplesPerPixel = squareSampleCount(settings.spp);
   const bool whitted = settings.integrator == "whitted";
   v.integrator = whitted ? WfIntegrator::Whitted : WfIntegrator::Raycast;
-  v.maxDepth = whitted ? std::min(settings.maxDepth, kWavefrontMaxTreeDepth) : 0;
+  v.maxDepth = whitted ? std::min(settings.maxDepth, kWhittedMaxTreeDepth) : 0;
   v.minWeight = settings.minWeight;
   v.lightSamples = settings.lightSamples;
   v.ambient = whitted ? settings.ambient : 0.0f;
@@ -228,7 +133,7 @@ Result<WavefrontScene> prepareWavefrontScene(const Scene& scene, const RenderSet
                           ? 1u
                           : 0u;
   out.adaptiveThreshold = whitted ? settings.adaptiveThreshold : 0.0f;
-  out.adaptiveRounds = out.adaptiveThreshold > 0.0f ? kAdaptiveRounds : 1;
+  out.adaptiveRounds = out.adaptiveThreshold > 0.0f ? kWhittedAdaptiveRounds : 1;
   return Result<WavefrontScene>(std::move(out));
 }
 

@@ -21,13 +21,13 @@ struct WavefrontScene {
   std::vector<PointLight> points;
   std::vector<SpotLight> spots;
   std::vector<DirectionalLight> directionals;
-  std::vector<WfEmitter> emitters;     // AreaLights::build's order
+  std::vector<AreaEmitter> emitters;   // AreaLights::build's order
   std::vector<float> emitterCdf;
-  std::vector<float> filterBins;       // WfFilter::kBins, empty for box and tent
+  std::vector<float> filterBins;       // kFilterBins, empty for box and tent
   std::vector<float> filterCdf;
   /// Everything but the pointers; SceneView::bind fills those.
   SceneView settings;
-  int adaptiveRounds = 1;              // 4 with --adaptive (raytrace/whitted.cpp's kAdaptiveRounds)
+  int adaptiveRounds = 1;              // kWhittedAdaptiveRounds with --adaptive
   float adaptiveThreshold = 0.0f;
   std::uint32_t planeEmitters = 0;     // emissive planes, which can not be sampled (as on the CPU)
 };
@@ -65,8 +65,5 @@ SceneView bindSceneView(const WavefrontScene& scene, Place&& place) {
 
 /// The view over `scene`'s host arrays (the host backend's view).
 SceneView hostView(const WavefrontScene& scene);
-
-/// spp rounded up to a square, as raytrace/renderer.cpp counts strata.
-std::uint32_t squareSampleCountWf(int spp);
 
 }  // namespace penumbra::cuda

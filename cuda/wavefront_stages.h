@@ -17,18 +17,14 @@
 // CPU's order, so the float sums follow the same order too.
 #include <cstdint>
 
+//
+// The tree's rules (children, shadow rays, transparent shadows) are
+// raytrace/whitted_tree.h's, shared with raytrace/whitted.cpp.
 #include "cuda/wavefront_view.h"
 #include "raytrace/media_stack.h"
-#include "raytrace/phong.h"
+#include "raytrace/whitted_tree.h"
 
 namespace penumbra::cuda {
-
-/// The CPU's kMaxTreeDepth (raytrace/whitted.cpp); deeper max_depth settings are clamped to it.
-inline constexpr int kWavefrontMaxTreeDepth = 62;
-/// Shadow rays towards a point stop this fraction short of it (raytrace/direct_lighting.cpp).
-inline constexpr float kWavefrontShadowEpsilon = 1e-4f;
-/// raytrace/whitted.cpp's kMaxShadowCrossings.
-inline constexpr int kWavefrontMaxShadowCrossings = 16;
 
 /// A slot in a queue: warp-aggregated on the device (one atomicAdd per warp
 /// and counter: the lanes that reach it together with the same counter share
@@ -189,7 +185,7 @@ struct ShadeNodes {
     const Rgb sigma = item.media.absorption();
     if (maxComponent(sigma) > 0.0f) {
       const float distance = h.t * glm::length(item.ray.direction);
-      weight *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
+      weight *= beerLambert(sigma, distance);
     }
     const float side = h.frontFace ? 1.0f : -1.0f;
     node.flags = kNodeHit;
@@ -208,32 +204,10 @@ struct ShadeNodes {
     node.material = h.material;
     if (!whitted) return;
 
-    // raytrace/whitted.cpp's children, in its words.
-    const Vec3 d = glm::normalize(item.ray.direction);
-    const Vec3 ngFront = h.ng;
-    Rgb reflectWeight = weight * m.mirror;
-    if (m.hasTransmission()) {
-      const bool entering = h.frontFace;
-      const float etaI = item.media.iorHere(m.ior, entering);
-      const float etaT = item.media.iorBeyond(h.material, m.ior, entering);
-      const float cosI = glm::clamp(-glm::dot(d, node.n), 0.0f, 1.0f);
-      Vec3 t;
-      float f = 1.0f;
-      if (refractDirection(d, node.n, etaI, etaT, t)) {
-        f = fresnelReflectance(scene.fresnel, cosI, etaI, etaT);
-        MediaStack inside = item.media;
-        inside.cross(Medium{h.material, m.ior, m.absorption}, entering);
-        const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, t);
-        node.refraction = push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), item.path, inside);
-      }
-      reflectWeight += weight * f;
-    }
-    if (maxComponent(reflectWeight) > 0.0f) {
-      Vec3 r = reflectDirection(d, node.n);
-      if (glm::dot(r, node.ng) <= 0.0f) r = reflectDirection(d, node.ng);
-      const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, r);
-      node.reflection = push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, item.path, item.media);
-    }
+    spawnWhittedChildren(h, m, item.ray.direction, weight, item.media, scene.fresnel,
+                         [&](bool refracted, const Ray& ray, const Rgb& w, const MediaStack& media) {
+                           (refracted ? node.refraction : node.reflection) = push(ray, w, item.path, media);
+                         });
   }
 };
 
@@ -266,11 +240,9 @@ struct RankChildren {
   }
 };
 
-/// f cos(theta) for light arriving along wi; zero from below either normal.
+/// f cos(theta) for light arriving along wi at a node's shading point.
 PN_HOST_DEVICE inline Rgb reflectedLight(const Material& m, const NodeRecord& n, const Vec3& wi) {
-  const float cosShading = glm::dot(n.n, wi);
-  if (cosShading <= 0.0f || glm::dot(n.ng, wi) <= 0.0f) return Rgb(0.0f);
-  return phongBrdf(m, n.n, n.wo, wi) * cosShading;
+  return reflectedLight(m, n.n, n.ng, n.wo, wi);
 }
 
 /// One shadow ray per (lit node, light), in the CPU's light order; each
@@ -290,10 +262,9 @@ struct EmitShadowRays {
     const Vec3 origin = offsetRayOrigin(n.p, n.pError, n.ng, wi);
     const std::uint32_t q = atomicIncrement(&counters[kShadowQueue]);
     ShadowItem& item = shadows[q];
-    item.ray = towardsPoint ? Ray{origin, 0.0f, target - origin, 1.0f - kWavefrontShadowEpsilon}
-                            : Ray{origin, 0.0f, wi, kInfinity};
-    item.contribution = c;
     item.target = towardsPoint ? target : wi;
+    item.ray = shadowRay(origin, item.target, towardsPoint);
+    item.contribution = c;
     item.slot = slot;
     item.towardsPoint = towardsPoint ? 1u : 0u;
   }
@@ -337,7 +308,7 @@ struct EmitShadowRays {
       const float uSelect = rng.nextFloat();
       const float ux = rng.nextFloat();
       const float uy = rng.nextFloat();
-      WfLightSample ls;
+      AreaLightSample ls;
       if (!sampleAreaLight(scene, n.p, uSelect, Vec2(ux, uy), ls)) {
         results[slot] = Rgb(0.0f);
         continue;
@@ -357,7 +328,7 @@ struct EmitShadowRays {
 };
 
 /// Any-hit first; a blocked ray of a scene with glass then walks its
-/// crossings as raytrace/whitted.cpp's crossings() does (transparent shadows).
+/// crossings (transparent shadows) with raytrace/whitted_tree.h's transparentShadow, as the CPU does.
 struct TraceShadowRays {
   SceneView scene;
   const ShadowItem* shadows;
@@ -366,34 +337,14 @@ struct TraceShadowRays {
 
   PN_HOST_DEVICE Rgb crossings(const ShadowItem& s) const {
     if (!scene.anyTransmissive) return Rgb(0.0f);
-    Rgb t(1.0f);
-    Vec3 entry(0.0f);
-    Vec3 origin = s.ray.origin;
-    for (int crossing = 0; crossing < kWavefrontMaxShadowCrossings; ++crossing) {
-      const Ray ray = s.towardsPoint ? Ray{origin, 0.0f, s.target - origin, 1.0f - kWavefrontShadowEpsilon}
-                                     : Ray{origin, 0.0f, s.target, kInfinity};
-      atomicIncrement(&counters[kShadowCrossings]);
-      const WfHit hit = sceneClosestHit(scene, ray);
-      if (!hit.hit()) return t;
-      const WfSurface h = surfaceAt(scene, ray, hit);
-      const Material& m = scene.materials[h.material];
-      if (!m.hasTransmission()) return Rgb(0.0f);
-      const bool entering = h.frontFace;
-      const float cosI = std::fabs(glm::dot(glm::normalize(ray.direction), h.ns));
-      const float f = entering ? fresnelReflectance(scene.fresnel, cosI, 1.0f, m.ior)
-                               : fresnelReflectance(scene.fresnel, cosI, m.ior, 1.0f);
-      t *= m.transmission * (1.0f - f);
-      if (entering) {
-        entry = h.p;
-      } else if (maxComponent(m.absorption) > 0.0f) {
-        const float distance = crossing > 0 ? glm::length(h.p - entry) : 0.0f;
-        t *= Rgb(std::exp(-m.absorption.x * distance), std::exp(-m.absorption.y * distance),
-                 std::exp(-m.absorption.z * distance));
-      }
-      if (maxComponent(t) <= 0.0f) return t;
-      origin = offsetRayOrigin(h.p, h.pError, h.ng, ray.direction);
-    }
-    return Rgb(0.0f);
+    return transparentShadow(s.ray.origin, s.target, s.towardsPoint != 0, scene.materials, scene.fresnel,
+                             [&](const Ray& ray, TreeSurface& surface) {
+                               atomicIncrement(&counters[kShadowCrossings]);
+                               const WfHit hit = sceneClosestHit(scene, ray);
+                               if (!hit.hit()) return false;
+                               surface = surfaceAt(scene, ray, hit);
+                               return true;
+                             });
   }
 
   PN_HOST_DEVICE void operator()(std::uint32_t i) const {
@@ -429,7 +380,7 @@ struct AccumulateSamples {
   }
 
   PN_HOST_DEVICE Rgb whittedRadiance(std::uint32_t root) const {
-    constexpr int kStack = kWavefrontMaxTreeDepth + 2;
+    constexpr int kStack = kWhittedMaxTreeDepth + 2;
     std::uint32_t stackLevel[kStack], stackNode[kStack];
     int size = 0;
     stackLevel[size] = 0;

@@ -9,13 +9,13 @@
 // its classes are host-only and some hide their data):
 //   surfaceAt        EmbreeScene::meshSurface / polygonSurface / shapeSurface
 //                    (triangles in world space here, see below)
-//   sampleAreaLight  AreaLights::sample
-//   WfFilter         Filter::sample1D / evaluate1D (the table is built the same way)
 //   cameraSampleWf   cameraSample in raytrace/camera_sample.h
 // Pure math is shared, not copied: engine/shape_intersect.h, engine/sampling.h,
 // engine/camera.h, engine/rng.h, raytrace/dielectric.h, raytrace/phong.h,
-// raytrace/media_stack.h and raytrace/float_error.h are header-only and
-// PN_HOST_DEVICE, and are included as they are (no link dependency on raytrace).
+// raytrace/media_stack.h, raytrace/float_error.h, raytrace/filter_table.h
+// (the filters: FilterView), raytrace/area_light_sampling.h (AreaLights::sample)
+// and raytrace/whitted_tree.h are header-only and PN_HOST_DEVICE, and are
+// included as they are (no link dependency on raytrace).
 #include <cstdint>
 
 #include "cuda/bvh_traverse.h"
@@ -27,8 +27,11 @@
 #include "engine/settings.h"
 #include "engine/shape_intersect.h"
 #include "engine/transform.h"
+#include "raytrace/area_light_sampling.h"
 #include "raytrace/dielectric.h"
+#include "raytrace/filter_table.h"
 #include "raytrace/float_error.h"
+#include "raytrace/whitted_tree.h"
 
 namespace penumbra::cuda {
 
@@ -55,76 +58,7 @@ struct WfShape {
   std::uint32_t identity;  // 1 when worldFromObject is the identity
 };
 
-/// AreaLights' emitter: a triangle or an analytic shape (index into shapes).
-struct WfEmitter {
-  Rgb radiance;
-  Vec3 p0, e1, e2, n;
-  float area;
-  std::uint32_t shape;     // kNoIndex for a triangle
-};
-
 enum class WfIntegrator : std::uint32_t { Raycast, Whitted };
-
-/// raytrace/filter.cpp's importance-sampled filter: box and tent in closed
-/// form, gaussian and mitchell from the same 256-bin table.
-struct WfFilter {
-  static constexpr int kBins = 256;
-  FilterKind kind = FilterKind::Box;
-  float radius = 0.5f;
-  const float* binValues = nullptr;  // kBins
-  const float* cdf = nullptr;        // kBins + 1
-  float binWeightScale = 1.0f;
-
-  PN_HOST_DEVICE static float mitchell1D(float x) {
-    constexpr float b = 1.0f / 3.0f, c = 1.0f / 3.0f;
-    x = std::fabs(x);
-    if (x <= 1.0f)
-      return ((12 - 9 * b - 6 * c) * x * x * x + (-18 + 12 * b + 6 * c) * x * x + (6 - 2 * b)) * (1.0f / 6.0f);
-    if (x <= 2.0f)
-      return ((-b - 6 * c) * x * x * x + (6 * b + 30 * c) * x * x + (-12 * b - 48 * c) * x + (8 * b + 24 * c)) *
-             (1.0f / 6.0f);
-    return 0.0f;
-  }
-
-  PN_HOST_DEVICE float evaluate1D(float x) const {
-    if (!(std::fabs(x) <= radius)) return 0.0f;
-    switch (kind) {
-      case FilterKind::Box: return 1.0f;
-      case FilterKind::Tent: return radius - std::fabs(x);
-      case FilterKind::Gaussian: {
-        const float sigma = radius / 3.0f;
-        const float inv = 1.0f / (2.0f * sigma * sigma);
-        return glm::max(0.0f, std::exp(-x * x * inv) - std::exp(-radius * radius * inv));
-      }
-      case FilterKind::Mitchell: return mitchell1D(2.0f * x / radius);
-    }
-    return 0.0f;
-  }
-
-  PN_HOST_DEVICE float sample1D(float u, float& weight) const {
-    switch (kind) {
-      case FilterKind::Box:
-        weight = 1.0f;
-        return glm::clamp((2.0f * u - 1.0f) * radius, -radius, radius);
-      case FilterKind::Tent:
-        weight = 1.0f;
-        return u < 0.5f ? -radius + radius * std::sqrt(2.0f * u) : radius - radius * std::sqrt(2.0f - 2.0f * u);
-      case FilterKind::Gaussian:
-      case FilterKind::Mitchell: {
-        const Distribution1DView d{cdf, kBins, 1.0f};
-        float mass;
-        const int bin = d.sample(u, mass);
-        const float within = mass > 0.0f ? glm::clamp((u - cdf[bin]) / mass, 0.0f, 1.0f) : 0.5f;
-        const float h = 2.0f * radius / float(kBins);
-        const float x = glm::clamp(-radius + (float(bin) + within) * h, -radius, radius);
-        weight = evaluate1D(x) / binValues[bin] * binWeightScale;
-        return x;
-      }
-    }
-    weight = 0.0f;
-    return 0.0f;
-  }
-};
 
 /// Everything the stages read about the scene and the settings; passed to
 /// every kernel by value (a few hundred bytes).
@@ -140,17 +74,17 @@ struct SceneView {
   const SpotLight* spots = nullptr;
   const DirectionalLight* directionals = nullptr;
   std::uint32_t pointCount = 0, spotCount = 0, directionalCount = 0;
-  const WfEmitter* emitters = nullptr;
+  const AreaEmitter* emitters = nullptr;
   const float* emitterCdf = nullptr;  // emitterCount + 1
   std::uint32_t emitterCount = 0;
   float emitterTotal = 0.0f;
-  WfFilter filter;
+  FilterView filter;
   CameraFrame camera{Camera{}};
   std::uint64_t seed = 1;
   std::uint32_t width = 1, height = 1;
   std::uint32_t samplesPerPixel = 1;  // the stratification count (spp rounded up to a square)
   WfIntegrator integrator = WfIntegrator::Raycast;
-  int maxDepth = 0;                   // whitted: already clamped to the CPU's kMaxTreeDepth
+  int maxDepth = 0;                   // whitted: already clamped to kWhittedMaxTreeDepth
   float minWeight = 0.0f;
   int lightSamples = 0;
   float ambient = 0.0f;
@@ -180,13 +114,8 @@ struct WfHit {
 };
 
 /// EmbreeScene's SurfaceHit, the fields the integrators read.
-struct WfSurface {
-  Vec3 p, pError;
-  Vec3 ng;  // unit front normal
-  Vec3 ns;  // unit shading normal, in ng's hemisphere
+struct WfSurface : TreeSurface {
   float t;
-  std::uint32_t material;
-  bool frontFace;
 };
 
 /// Triangles are traced with traverseBvh's RejectNearOrigin on: a ray
@@ -270,48 +199,15 @@ PN_HOST_DEVICE inline WfSurface surfaceAt(const SceneView& s, const Ray& ray, co
   return out;
 }
 
-struct WfLightSample {
-  Vec3 p;
-  Rgb radiance;
-  float pdf;  // per solid angle at the lit point
-};
-
 /// AreaLights::sample over the flattened emitters.
 PN_HOST_DEVICE inline bool sampleAreaLight(const SceneView& s, const Vec3& ref, float uSelect, Vec2 uPoint,
-                                           WfLightSample& out) {
-  if (s.emitterCount == 0) return false;
-  const Distribution1DView choice{s.emitterCdf, int(s.emitterCount), s.emitterTotal};
-  float selectPdf;
-  const int index = choice.sample(uSelect, selectPdf);
-  const WfEmitter& e = s.emitters[index];
-  float pdfArea;
-  Vec3 n;
-  if (e.shape == kNoIndex) {
-    const Vec3 b = sampleUniformTriangle(uPoint);
-    out.p = e.p0 + b.y * e.e1 + b.z * e.e2;
-    n = e.n;
-    pdfArea = 1.0f / e.area;
-  } else {
-    const WfShape& shape = s.shapes[e.shape];
-    const AreaSample a = sampleShapeArea(shape.shape, uPoint);
-    const Vec3 objectNormal = glm::normalize(a.normal);
-    if (shape.identity) {
-      out.p = a.p;
-      n = objectNormal;
-      pdfArea = a.pdfArea;
-    } else {
-      out.p = shape.worldFromObject.point(a.p);
-      n = glm::normalize(shape.worldFromObject.normal(objectNormal));
-      pdfArea = a.pdfArea / shape.worldFromObject.areaScale(objectNormal);
-    }
-  }
-  const Vec3 toRef = ref - out.p;
-  const float distanceSquared = glm::dot(toRef, toRef);
-  const float cosLight = glm::dot(n, toRef) / std::sqrt(distanceSquared);
-  if (!(cosLight > 0.0f) || !(pdfArea > 0.0f)) return false;
-  out.radiance = e.radiance;
-  out.pdf = selectPdf * pdfArea * distanceSquared / cosLight;
-  return std::isfinite(out.pdf) && out.pdf > 0.0f;
+                                           AreaLightSample& out) {
+  const auto shapeAt = [&s](std::uint32_t i) {
+    const WfShape& shape = s.shapes[i];
+    return EmitterShape{&shape.shape, &shape.worldFromObject, shape.identity != 0};
+  };
+  return sampleAreaEmitters(AreaEmitterView{s.emitters, s.emitterCdf, s.emitterCount, s.emitterTotal}, shapeAt, ref,
+                            uSelect, uPoint, out);
 }
 
 /// raytrace/camera_sample.h's cameraSample: four draws, jitter then lens.

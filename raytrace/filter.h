@@ -15,11 +15,12 @@
 //   gaussian  exp(-x^2 / 2s^2) - exp(-r^2 / 2s^2), s = r / 3    a table of |f|
 //   mitchell  Mitchell-Netravali (B = C = 1/3) of 2x / r        a table of |f|; its negative
 //                                                               lobes give negative weights
-#include <vector>
-
+//
+// The arithmetic is raytrace/filter_table.h's, which the GPU renderer shares.
 #include "engine/math.h"
 #include "engine/settings.h"
 #include "engine/status.h"
+#include "raytrace/filter_table.h"
 
 namespace penumbra {
 
@@ -36,25 +37,21 @@ class Filter {
   FilterKind kind() const { return kind_; }
   float radius() const { return radius_; }
   /// The filter's value along one axis; zero outside [-radius, radius].
-  float evaluate1D(float x) const;
+  float evaluate1D(float x) const { return view().evaluate1D(x); }
   float evaluate(Vec2 p) const { return evaluate1D(p.x) * evaluate1D(p.y); }
   /// A position drawn from the filter's distribution for u in [0,1)^2.
   FilterSample sample(Vec2 u) const;
+  /// The filter over its own table, valid while this Filter lives.
+  FilterView view() const { return filterView(kind_, radius_, table_); }
 
  private:
   Filter(FilterKind kind, float radius);
-  void tabulate();
-  float sample1D(float u, float& weight) const;
 
   FilterKind kind_;
   float radius_;
-  // The tabulated filters: |f| in equal bins over [-r, r] and its normalised CDF.
-  std::vector<float> binValues_;
-  std::vector<float> cdf_;
-  float binWeightScale_ = 1.0f;  // turns f / |f_bin| into f / (pdf * integral of f)
+  FilterTable table_;  // gaussian and mitchell only
 };
 
-/// "box", "tent", "gaussian", "mitchell", for messages and stats.
-const char* filterName(FilterKind kind);
+// filterName (for messages and stats) is raytrace/filter_table.h's.
 
 }  // namespace penumbra

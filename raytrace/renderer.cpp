@@ -19,6 +19,7 @@
 #include "raytrace/film.h"
 #include "raytrace/filter.h"
 #include "raytrace/integrator.h"
+#include "raytrace/render_checks.h"
 
 namespace penumbra {
 
@@ -27,32 +28,10 @@ namespace {
 /// 16 x 16 pixels: 16 packets of 4 x 4, a thousand tiles at 512 x 512, enough
 /// for TBB to balance a few dozen threads over uneven scenes.
 constexpr int kTileSize = 16;
-constexpr int kMaxResolution = 1 << 16;
-constexpr int kMaxSpp = 1 << 20;
 
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-/// The smallest square count of samples at least spp, as RenderSettings documents.
-std::uint32_t squareSampleCount(int spp) {
-  std::uint32_t side = std::uint32_t(std::ceil(std::sqrt(double(spp))));
-  while (side * side < std::uint32_t(spp)) ++side;
-  while (side > 1 && (side - 1) * (side - 1) >= std::uint32_t(spp)) --side;
-  return side * side;
-}
-
-Status checkSettings(const Scene& scene, const RenderSettings& settings) {
-  const Camera& c = scene.camera;
-  if (c.width < 1 || c.height < 1 || c.width > kMaxResolution || c.height > kMaxResolution)
-    return Error{"the camera's resolution is " + std::to_string(c.width) + " x " + std::to_string(c.height) +
-                 "; each side must be between 1 and " + std::to_string(kMaxResolution) + " pixels"};
-  if (settings.spp < 1 || settings.spp > kMaxSpp)
-    return Error{"spp is " + std::to_string(settings.spp) + "; it must be between 1 and " + std::to_string(kMaxSpp)};
-  if (settings.lightSamples < 0)
-    return Error{"light_samples is " + std::to_string(settings.lightSamples) + "; it must be 0 or more"};
-  return {};
-}
 
 /// What each TBB thread keeps between the tiles it renders.
 struct ThreadState {
@@ -63,7 +42,7 @@ struct ThreadState {
 
 Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& settings = options.settings;
-  if (Status s = checkSettings(scene, settings); !s) return Error{s.message()};
+  if (Status s = checkRenderSettings(scene, settings); !s) return Error{s.message()};
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
   Result<std::unique_ptr<Integrator>> made =

@@ -29,6 +29,9 @@
 // (only blocked ones walk their crossings one by one). Each lane still visits
 // its nodes in its own depth-first order and draws its random numbers in
 // that order, so the image is the one a ray-at-a-time walk gives.
+//
+// The tree's rules (children, shadow rays, transparent shadows) are
+// raytrace/whitted_tree.h's, which the GPU wavefront renderer shares.
 #include <algorithm>
 
 #include "engine/rng.h"
@@ -40,19 +43,14 @@
 #include "raytrace/integrator.h"
 #include "raytrace/media_stack.h"
 #include "raytrace/phong.h"
+#include "raytrace/whitted_tree.h"
 
 namespace penumbra {
 
 namespace {
 
-/// Adaptive sampling takes at most this many rounds of spp samples per pixel.
-constexpr int kAdaptiveRounds = 4;
-/// The deepest tree the fixed stack holds; deeper max_depth settings are clamped to it.
-constexpr int kMaxTreeDepth = 62;
-/// Shadow rays towards a point stop this fraction short of it (as in direct_lighting.cpp).
-constexpr float kShadowEpsilon = 1e-4f;
-/// Surfaces a transparent shadow ray crosses before it gives up and counts as blocked.
-constexpr int kMaxShadowCrossings = 16;
+/// The fields of a hit that raytrace/whitted_tree.h's rules read.
+TreeSurface treeSurface(const SurfaceHit& h) { return {h.p, h.pError, h.ng, h.ns, h.material, h.frontFace}; }
 
 struct TreeNode {
   Ray ray;
@@ -68,8 +66,6 @@ union TreeSlot {
   TreeNode node;
 };
 
-float luminance(const Rgb& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
-
 class WhittedIntegrator final : public Integrator {
  public:
   const char* name() const override { return "whitted"; }
@@ -83,7 +79,7 @@ class WhittedIntegrator final : public Integrator {
   };
   /// The 16 lanes' ray trees: per lane a stack of nodes still to trace.
   struct Trees {
-    TreeSlot stack[16][kMaxTreeDepth + 2];
+    TreeSlot stack[16][kWhittedMaxTreeDepth + 2];
     int size[16];
   };
   /// Traces sample `s` (of pattern `count`) for the active lanes and adds it to the film.
@@ -146,7 +142,7 @@ void WhittedIntegrator::renderTile(const TileContext& tile, TileBuffer& out) con
           out.rays.adaptivePixels += refine[i] ? 1 : 0;
         }
         if (std::any_of(refine, refine + 16, [](bool b) { return b; }))
-          for (std::uint32_t s = spp; s < spp * kAdaptiveRounds; ++s)
+          for (std::uint32_t s = spp; s < spp * kWhittedAdaptiveRounds; ++s)
             traceSamples(context, block, refine, s, spp, out, radiance, nodes);
       }
       for (int i = 0; i < 16; ++i) {
@@ -217,7 +213,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
   const EmbreeScene& embree = *context.embree;
   const std::vector<Material>& materials = context.scene->materials;
   const RenderSettings& settings = context.settings;
-  const int maxDepth = std::min(settings.maxDepth, kMaxTreeDepth);
+  const int maxDepth = std::min(settings.maxDepth, kWhittedMaxTreeDepth);
 
   SurfaceHit surfaces[16];
   Material locals[16];
@@ -235,7 +231,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
     const Rgb sigma = n.media.absorption();
     if (maxComponent(sigma) > 0.0f) {
       const float distance = h.t * glm::length(n.ray.direction);
-      weights[i] *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
+      weights[i] *= beerLambert(sigma, distance);
     }
     if (h.frontFace && m.isEmissive()) radiance[i] += weights[i] * m.emission;
     if (!m.hasDiffuse() && !m.hasSpecular()) continue;
@@ -251,8 +247,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
     if (!hit[i]) continue;
     const TreeNode& n = node[i];
     const SurfaceHit& h = surfaces[i];
-    const std::uint32_t materialId = h.material;
-    const Material& m = materials[materialId];
+    const Material& m = materials[h.material];
     const Rgb weight = weights[i];
     if (lit[i]) {
       const Rgb ambient =
@@ -275,42 +270,15 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
       }
       stack[size++].node = TreeNode{ray, w, depth, media};
     };
-    const float side = h.frontFace ? 1.0f : -1.0f;
-    const Vec3 n_s = side * h.ns, n_g = side * h.ng;  // on the viewer's side, as makeShadingPoint orients them
-    const Vec3 d = glm::normalize(n.ray.direction);
-    const Vec3 ngFront = h.ng;  // offsetRayOrigin chooses the side from the direction
-    Rgb reflectWeight = weight * m.mirror;
-    if (m.hasTransmission()) {
-      const bool entering = h.frontFace;
-      const float etaI = n.media.iorHere(m.ior, entering);
-      const float etaT = n.media.iorBeyond(materialId, m.ior, entering);
-      const float cosI = glm::clamp(-glm::dot(d, n_s), 0.0f, 1.0f);
-      Vec3 t;
-      float f = 1.0f;
-      if (refractDirection(d, n_s, etaI, etaT, t)) {
-        f = fresnelReflectance(fresnel_, cosI, etaI, etaT);
-        MediaStack inside = n.media;
-        inside.cross(Medium{materialId, m.ior, m.absorption}, entering);
-        const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, t);
-        push(Ray{origin, 0.0f, t, kInfinity}, weight * m.transmission * (1.0f - f), n.depth + 1, inside);
-      }
-      reflectWeight += weight * f;
-    }
-    if (maxComponent(reflectWeight) > 0.0f) {
-      Vec3 r = reflectDirection(d, n_s);
-      if (glm::dot(r, n_g) <= 0.0f) r = reflectDirection(d, n_g);  // a shading normal tipped it under the surface
-      const Vec3 origin = offsetRayOrigin(h.p, h.pError, ngFront, r);
-      push(Ray{origin, 0.0f, r, kInfinity}, reflectWeight, n.depth + 1, n.media);
-    }
+    spawnWhittedChildren(treeSurface(h), m, n.ray.direction, weight, n.media, fresnel_,
+                         [&](bool /*refracted*/, const Ray& ray, const Rgb& w, const MediaStack& media) {
+                           push(ray, w, n.depth + 1, media);
+                         });
   }
 }
 
 /// f cos(theta) for light arriving along wi; zero from below either normal.
-Rgb reflected(const ShadingPoint& sp, const Vec3& wi) {
-  const float cosShading = glm::dot(sp.n, wi);
-  if (cosShading <= 0.0f || glm::dot(sp.ng, wi) <= 0.0f) return Rgb(0.0f);
-  return phongBrdf(*sp.material, sp.n, sp.wo, wi) * cosShading;
-}
+Rgb reflected(const ShadingPoint& sp, const Vec3& wi) { return reflectedLight(*sp.material, sp.n, sp.ng, sp.wo, wi); }
 
 void WhittedIntegrator::localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active,
                                      Pcg32* rngs, Rgb* sums, RayCounters& rays) const {
@@ -327,7 +295,7 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
     const Vec3 origin = offsetRayOrigin(points[i].p, points[i].pError, points[i].ng, wi);
     target[i] = point ? to : wi;
     towardsPoint = point;
-    shadow[i] = point ? Ray{origin, 0.0f, to - origin, 1.0f - kShadowEpsilon} : Ray{origin, 0.0f, wi, kInfinity};
+    shadow[i] = shadowRay(origin, target[i], point);
     contribution[i] = c;
     trace[i] = true;
   };
@@ -399,36 +367,14 @@ Rgb WhittedIntegrator::crossings(const RenderContext& context, Vec3 origin, cons
                                  RayCounters& rays) const {
   if (!anyTransmissive_) return Rgb(0.0f);
   const EmbreeScene& embree = *context.embree;
-  auto rayFrom = [&](const Vec3& o) {
-    return towardsPoint ? Ray{o, 0.0f, target - o, 1.0f - kShadowEpsilon} : Ray{o, 0.0f, target, kInfinity};
-  };
-  const std::vector<Material>& materials = context.scene->materials;
-  Rgb t(1.0f);
-  Vec3 entry(0.0f);
-  for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
-    const Ray ray = rayFrom(origin);
-    RayHit hit;
-    ++rays.shadow;
-    if (!embree.intersect(ray, hit)) return t;
-    const SurfaceHit h = embree.surface(ray, hit);
-    const Material& m = materials[h.material];
-    if (!m.hasTransmission()) return Rgb(0.0f);
-    // Each crossing is taken between the material and vacuum: shadow rays keep no media stack.
-    const bool entering = h.frontFace;
-    const float cosI = std::abs(glm::dot(glm::normalize(ray.direction), h.ns));
-    const float f = entering ? fresnelReflectance(fresnel_, cosI, 1.0f, m.ior) : fresnelReflectance(fresnel_, cosI, m.ior, 1.0f);
-    t *= m.transmission * (1.0f - f);
-    if (entering) {
-      entry = h.p;
-    } else if (maxComponent(m.absorption) > 0.0f) {
-      const float distance = crossing > 0 ? glm::length(h.p - entry) : 0.0f;
-      t *= Rgb(std::exp(-m.absorption.x * distance), std::exp(-m.absorption.y * distance),
-               std::exp(-m.absorption.z * distance));
-    }
-    if (maxComponent(t) <= 0.0f) return t;
-    origin = offsetRayOrigin(h.p, h.pError, h.ng, ray.direction);
-  }
-  return Rgb(0.0f);
+  return transparentShadow(origin, target, towardsPoint, context.scene->materials.data(), fresnel_,
+                           [&](const Ray& ray, TreeSurface& surface) {
+                             RayHit hit;
+                             ++rays.shadow;
+                             if (!embree.intersect(ray, hit)) return false;
+                             surface = treeSurface(embree.surface(ray, hit));
+                             return true;
+                           });
 }
 
 }  // namespace

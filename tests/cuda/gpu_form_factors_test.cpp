@@ -8,23 +8,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cuda/device.h"
-#include "engine/scene_loader.h"
+#include "gpu_test_support.h"
 #include "radiosity/embree_visibility.h"
 
 namespace penumbra {
 namespace {
 
-#define SKIP_WITHOUT_CUDA_DEVICE()                                                                \
-  if (cuda::deviceCount() == 0) GTEST_SKIP() << "no CUDA device: " << cuda::deviceDescription(0) \
-                                             << "; the device tests run on a machine with a GPU"
-
-Scene cornellBox() {
-  Diagnostics diagnostics;
-  Result<Scene> scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", diagnostics);
-  EXPECT_TRUE(scene.ok()) << scene.error().message;
-  return std::move(scene.value());
-}
+using test::cornellBox;
 
 FormFactorMatrix cpuRaycast(const Scene& scene, const RadiosityMesh& mesh, FormFactorOptions options,
                             FormFactorCounters& counters) {

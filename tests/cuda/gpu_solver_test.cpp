@@ -7,23 +7,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cuda/device.h"
-#include "engine/scene_loader.h"
+#include "gpu_test_support.h"
 #include "radiosity/pipeline.h"
 
 namespace penumbra {
 namespace {
 
-#define SKIP_WITHOUT_CUDA_DEVICE()                                                                \
-  if (cuda::deviceCount() == 0) GTEST_SKIP() << "no CUDA device: " << cuda::deviceDescription(0) \
-                                             << "; the device tests run on a machine with a GPU"
-
-Scene cornellBox() {
-  Diagnostics diagnostics;
-  Result<Scene> scene = loadScene(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", diagnostics);
-  EXPECT_TRUE(scene.ok()) << scene.error().message;
-  return std::move(scene.value());
-}
+using test::cornellBox;
 
 double relativeL2(const std::vector<DVec3>& a, const std::vector<DVec3>& b) {
   double difference = 0.0, size = 0.0;
