@@ -30,7 +30,15 @@ enum class GpuBackend : std::uint8_t {
 
 struct GpuRenderOptions {
   GpuBackend backend = GpuBackend::Device;
-  int device = 0;  // CUDA device index
+  int device = 0;  // CUDA device index when gpus == 1
+  /// GPUs the image's row bands are shared out over (0 = every visible one,
+  /// CUDA_VISIBLE_DEVICES chooses); the scene and BVH are copied to each.
+  /// The Host backend takes it as a count of worker threads. A pixel's
+  /// samples never depend on which worker traced them, so the image is
+  /// bit-identical for any count.
+  int gpus = 1;
+  /// Runs `gpus` virtual GPUs on device 0 (tests; also PENUMBRA_FORCE_GPUS).
+  int forceVirtualGpus = 0;
   /// Pixel samples traced together; a wave covers whole samples of every
   /// pixel, as many as fit (at least one).
   std::uint32_t maxPathsPerWave = 1u << 20;

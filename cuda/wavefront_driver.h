@@ -86,7 +86,11 @@ class WavefrontDriver {
     std::copy(c.begin(), c.end(), counterValues_.begin());
     return {};
   }
+  /// Zeroes one counter and keeps the others: they are read back first,
+  /// because a stage may have counted since the last read (a transparent
+  /// shadow's crossings were lost that way, once per shadow level).
   Status zeroCounter(WaveCounter which) {
+    if (Status s = readCounters(); !s) return s;
     counterValues_[which] = 0;
     return be_.copyIn(counters_, std::vector<std::uint32_t>(counterValues_.begin(), counterValues_.end()));
   }

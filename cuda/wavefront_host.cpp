@@ -2,10 +2,16 @@
 // cuda/wavefront_stages.h in plain loops on this thread), and renderOnGpu,
 // which flattens the scene, runs a backend over the image's rows and turns
 // the film sums and figures into the image and the stats.
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "cuda/device.h"
+#include "cuda/jacobi.h"
 #include "cuda/wavefront.h"
 #include "cuda/wavefront_driver.h"
 
@@ -69,10 +75,93 @@ Result<WavefrontRows> renderRowsOnHost(const WavefrontScene& scene, std::uint32_
   return Result<WavefrontRows>(std::move(rows));
 }
 
+namespace {
+
+/// Adds one band's figures to the run's: counts and kernel times sum (so
+/// per-kind rates over several GPUs are per GPU-second).
+void accumulate(WavefrontFigures& total, const WavefrontFigures& f) {
+  total.primaryRays += f.primaryRays;
+  total.shadowRays += f.shadowRays;
+  total.secondaryRays += f.secondaryRays;
+  total.rejectedSamples += f.rejectedSamples;
+  total.adaptivePixels += f.adaptivePixels;
+  total.cutByDepth += f.cutByDepth;
+  total.cutByWeight += f.cutByWeight;
+  total.waves += f.waves;
+  for (const auto& [stage, ms] : f.stageMs) total.stageMs[stage] += ms;
+}
+
+/// The image's rows shared out dynamically: each worker (a GPU, or a host
+/// thread) takes the next band from a shared counter until none is left.
+/// With one worker the whole image is one band, as before; with N, 4N bands
+/// balance uneven rows at the cost of one scene upload per band.
+Result<WavefrontRows> renderBands(const WavefrontScene& flat, const GpuRenderOptions& options,
+                                  const std::vector<int>& devices) {
+  const std::uint32_t height = flat.settings.height;
+  const std::uint32_t workers = std::uint32_t(devices.size());
+  const std::uint32_t bands = std::min(height, workers == 1 ? 1u : 4u * workers);
+  const std::uint32_t rowsPerBand = (height + bands - 1) / bands;
+
+  std::vector<std::optional<WavefrontRows>> done(bands);
+  std::atomic<std::uint32_t> next{0};
+  std::mutex failureLock;
+  std::string failure;
+  auto work = [&](int device) {
+    for (std::uint32_t band = next++; band < bands; band = next++) {
+      const std::uint32_t y0 = band * rowsPerBand, y1 = std::min(height, y0 + rowsPerBand);
+      if (y0 >= y1) continue;
+      Result<WavefrontRows> rows = options.backend == GpuBackend::Host
+                                       ? renderRowsOnHost(flat, y0, y1, options.maxPathsPerWave)
+                                       : renderRowsOnDevice(flat, device, y0, y1, options.maxPathsPerWave);
+      if (!rows) {
+        std::lock_guard<std::mutex> lock(failureLock);
+        if (failure.empty()) failure = rows.error().message;
+        next = bands;  // the others stop after their current band
+        return;
+      }
+      done[band] = std::move(rows.value());
+    }
+  };
+  if (workers == 1) {
+    work(devices[0]);
+  } else {
+    std::vector<std::thread> threads;
+    for (int device : devices) threads.emplace_back(work, device);
+    for (std::thread& t : threads) t.join();
+  }
+  if (!failure.empty()) return Error{failure};
+
+  WavefrontRows all;
+  all.y0 = 0;
+  all.y1 = height;
+  all.weightedSum.reserve(std::size_t(flat.settings.width) * height);
+  all.weightSum.reserve(std::size_t(flat.settings.width) * height);
+  for (std::optional<WavefrontRows>& band : done) {
+    if (!band) continue;
+    all.weightedSum.insert(all.weightedSum.end(), band->weightedSum.begin(), band->weightedSum.end());
+    all.weightSum.insert(all.weightSum.end(), band->weightSum.begin(), band->weightSum.end());
+    accumulate(all.figures, band->figures);
+    if (all.device.empty()) all.device = band->device;
+  }
+  if (workers > 1) all.device = std::to_string(workers) + " x " + all.device;
+  return Result<WavefrontRows>(std::move(all));
+}
+
+}  // namespace
+
 Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& settings,
                                     const GpuRenderOptions& options) {
   if (options.backend == GpuBackend::Device && deviceCount() == 0)
     return Error{"--device cuda: " + deviceDescription(options.device) + "; use --device cpu"};
+  std::vector<int> devices{options.device};
+  if (options.backend == GpuBackend::Device && (options.gpus != 1 || options.forceVirtualGpus > 0)) {
+    Result<std::vector<int>> chosen = selectDevices(options.gpus, options.forceVirtualGpus);
+    if (!chosen) return Error{"--device cuda: " + chosen.error().message};
+    devices = chosen.value();
+  } else if (options.backend == GpuBackend::Host) {
+    const int workers = options.forceVirtualGpus > 0 ? options.forceVirtualGpus : std::max(1, options.gpus);
+    devices.assign(std::size_t(workers), 0);
+  }
   const Clock::time_point buildStart = Clock::now();
   Result<WavefrontScene> prepared = prepareWavefrontScene(scene, settings);
   if (!prepared) return prepared.error();
@@ -81,9 +170,7 @@ Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& se
 
   const std::uint32_t height = flat.settings.height;
   const Clock::time_point renderStart = Clock::now();
-  Result<WavefrontRows> rendered =
-      options.backend == GpuBackend::Host ? renderRowsOnHost(flat, 0, height, options.maxPathsPerWave)
-                                          : renderRowsOnDevice(flat, options.device, 0, height, options.maxPathsPerWave);
+  Result<WavefrontRows> rendered = renderBands(flat, options, devices);
   if (!rendered) return rendered.error();
   const double renderSeconds = secondsSince(renderStart);
   const WavefrontRows& rows = rendered.value();
@@ -98,6 +185,7 @@ Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& se
   Stats& st = out.stats;
   st.set("device", rows.device);
   st.set("gpu.backend", std::string(options.backend == GpuBackend::Host ? "host" : "cuda"));
+  st.set("gpu.count", std::int64_t(devices.size()));
   st.set("bvh.build_seconds", buildSeconds);
   st.set("bvh.nodes", std::int64_t(flat.bvh.stats.nodes));
   st.set("bvh.device_bytes", std::int64_t(flat.bvh.stats.deviceBytes()));

@@ -149,3 +149,26 @@ TEST(WavefrontHost, MitchellAndBoxFiltersMatchCpu) {
 
 }  // namespace
 }  // namespace penumbra::cuda
+
+namespace penumbra::cuda {
+namespace {
+
+// The multi-GPU split (issue 7) shares row bands out to workers; on the host
+// backend each worker is a thread. The image must not depend on how many.
+TEST(WavefrontHost, RowBandsOverSeveralWorkersGiveTheImageOfOne) {
+  RenderSettings settings;
+  const Scene scene = loadTestScene("cornell-glass.json", 48, 2, settings);
+  settings.adaptiveThreshold = 0.1f;
+  const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, hostBackend());
+  GpuRenderOptions three = hostBackend();
+  three.gpus = 3;  // 12 bands of 4 rows over 3 threads
+  const Result<GpuRenderOutput> split = renderOnGpu(scene, settings, three);
+  ASSERT_TRUE(one.ok() && split.ok());
+  EXPECT_EQ(split.value().stats.number("gpu.count"), 3);
+  EXPECT_EQ(one.value().image.pixels, split.value().image.pixels);
+  for (const char* kind : {"rays.primary", "rays.shadow", "rays.secondary"})
+    EXPECT_EQ(one.value().stats.number(kind), split.value().stats.number(kind)) << kind;
+}
+
+}  // namespace
+}  // namespace penumbra::cuda

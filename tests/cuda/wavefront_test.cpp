@@ -85,3 +85,37 @@ TEST(WavefrontDevice, ManyWavesGiveTheImageOfOne) {
 
 }  // namespace
 }  // namespace penumbra::cuda
+
+namespace penumbra::cuda {
+namespace {
+
+TEST(WavefrontDevice, TwoVirtualGpusGiveTheImageOfOne) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  RenderSettings settings;
+  const Scene scene = loadTestScene("cornell-glass.json", 96, 4, settings);
+  const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
+  GpuRenderOptions two;
+  two.gpus = 2;
+  two.forceVirtualGpus = 2;  // two workers on device 0
+  const Result<GpuRenderOutput> split = renderOnGpu(scene, settings, two);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  ASSERT_TRUE(split.ok()) << split.error().message;
+  EXPECT_EQ(split.value().stats.number("gpu.count"), 2);
+  EXPECT_EQ(one.value().image.pixels, split.value().image.pixels);
+}
+
+TEST(WavefrontDevice, EveryVisibleGpuGivesTheImageOfOne) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  if (deviceCount() < 2) GTEST_SKIP() << "one GPU visible; the real multi-GPU split needs two or more";
+  RenderSettings settings;
+  const Scene scene = loadTestScene("cornell-glass.json", 96, 4, settings);
+  const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
+  GpuRenderOptions all;
+  all.gpus = 0;
+  const Result<GpuRenderOutput> split = renderOnGpu(scene, settings, all);
+  ASSERT_TRUE(one.ok() && split.ok());
+  EXPECT_EQ(one.value().image.pixels, split.value().image.pixels);
+}
+
+}  // namespace
+}  // namespace penumbra::cuda

@@ -35,6 +35,7 @@ struct RenderArgs {
   std::optional<int> lightSamples;
   int threads = 0;
   std::string device = "cpu";
+  int gpus = 0;  // --device cuda: every visible GPU
   std::string statsFile;
   bool quiet = false;
   bool exrFloat = false;
@@ -73,7 +74,9 @@ int runRender(const RenderArgs& a) {
   if (a.device == "cuda") {
     // The wavefront renderer (cuda/wavefront.h). No device, a build without
     // CUDA or a scene it does not render yet is one message naming --device cpu.
-    Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(scene, options.settings);
+    cuda::GpuRenderOptions gpu;
+    gpu.gpus = a.gpus;
+    Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(scene, options.settings, gpu);
     if (!rendered) return reportError(rendered.error().message);
     out.image = std::move(rendered.value().image);
     out.stats = std::move(rendered.value().stats);
@@ -131,6 +134,10 @@ Runner addRenderCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1 << 16));
   cmd->add_option("--threads", args->threads, "Worker threads; 0 uses every core")->check(CLI::Range(0, 4096));
   cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--gpus", args->gpus,
+                  "--device cuda: share the image's rows over this many GPUs (0: every visible one; "
+                  "CUDA_VISIBLE_DEVICES chooses which)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--seed", args->seed, "Seed of every random choice");
   cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file");
   cmd->add_option("--exposure", args->exposure, "Exposure in stops for .png/.jpg");
