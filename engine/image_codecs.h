@@ -32,6 +32,9 @@ Bytes encodePfm(const Image& image);
 /// A PFM file (colour "PF" or grey "Pf", either byte order) as linear RGB.
 Result<Image> decodePfm(const std::filesystem::path& file);
 
+/// PNG from 8-bit sRGB triples, with libpng (image_png.cpp).
+Result<Bytes> encodePng(int width, int height, const unsigned char* srgb, const ImageMetadata& metadata);
+
 /// .exr or .hdr from linear radiance; `pixels` holds width * height Rgb.
 Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const ImageMetadata& metadata,
                                    bool halfFloat);

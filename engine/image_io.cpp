@@ -137,6 +137,7 @@ Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, con
   }
   if (nonFinite > 0) spdlog::warn("{}: {} pixels are NaN or infinite; written as 0", file.string(), nonFinite);
   const Bytes pixels = encodeForDisplay(image, display.exposure, *curve);
+  if (format.format == FileFormat::Png) return image_codecs::encodePng(image.width, image.height, pixels.data(), metadata);
   return image_codecs::encodeDisplayWithOiio(format.format, image.width, image.height, pixels.data(), metadata);
 }
 
@@ -160,7 +161,8 @@ Status image_codecs::checkBufferFits(std::int64_t width, std::int64_t height, in
 std::string supportedImageExtensions() {
   std::string list;
   for (const FormatEntry& entry : kFormats) {
-    if (!image_codecs::haveOpenImageIO() && entry.format != FileFormat::Pfm) continue;
+    const bool ownCodec = entry.format == FileFormat::Pfm || entry.format == FileFormat::Png;
+    if (!ownCodec && !image_codecs::haveOpenImageIO()) continue;
     if (!list.empty()) list += ", ";
     list += entry.extension;
   }
@@ -177,7 +179,8 @@ Status writeImage(const fs::path& file, const Image& image, const ImageMetadata&
                                                : fmt::format("unknown image format '{}'", extension),
                              supportedImageExtensions())};
   }
-  if (format->format != FileFormat::Pfm && !image_codecs::haveOpenImageIO()) {
+  const bool ownCodec = format->format == FileFormat::Pfm || format->format == FileFormat::Png;
+  if (!ownCodec && !image_codecs::haveOpenImageIO()) {
     return Error{fmt::format("cannot write '{}': {}; write .pfm instead", file.string(),
                              image_codecs::openImageIOProblem())};
   }

@@ -3,7 +3,7 @@
 # shared libraries that machine lacks, for `tools/gpu_validate.sh --prebuilt`.
 # The GPU machine has CUDA but none of our Debian packages, and OpenImageIO's
 # ~260 libraries are more than can be carried, so this build leaves
-# OpenImageIO out (images are written as .pfm there).
+# OpenImageIO out (images are written as .pfm or .png there).
 #
 #   tools/gpu_bundle.sh [build-dir]    default build-gpuoff; writes .gpu/carry.tar.xz
 #

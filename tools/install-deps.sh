@@ -8,7 +8,8 @@ packages=(
   libembree-dev        # ray traversal (BVH build, packets, user geometry)
   libtbb-dev           # task parallelism (tiles, form factors)
   libglm-dev           # vector/matrix math, also in CUDA kernels
-  libopenimageio-dev   # image output and input (.exr .png .jpg .hdr .pfm)
+  libopenimageio-dev   # image output and input (.exr .jpg .hdr, PNG input, textures)
+  libpng-dev           # PNG output without loading OpenImageIO
   nlohmann-json3-dev   # scene files and --stats JSON
   libcli11-dev         # command-line parsing
   libspdlog-dev libfmt-dev  # logging and formatting

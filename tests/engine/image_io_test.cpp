@@ -122,6 +122,27 @@ TEST_F(ImageIo, ExrCarriesTheRunsMetadata) {
   EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
 }
 
+TEST_F(ImageIo, PngCarriesTheRunsMetadataAsText) {
+  ImageMetadata metadata;
+  metadata.spp = 64;
+  metadata.seed = 18446744073709551557ull;
+  metadata.scene = "scenes/cornell.json";
+  metadata.integrator = "whitted";
+  ASSERT_TRUE(writeImage(path("m.png"), gradient(2, 2, 0.1f), metadata).ok());
+
+  // Read by OpenImageIO, which shares no code with our libpng writer.
+  auto in = OIIO::ImageInput::open(path("m.png").string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.format, OIIO::TypeDesc::UINT8);
+  EXPECT_EQ(spec.nchannels, 3);
+  EXPECT_EQ(spec.get_string_attribute("penumbra:spp"), "64");
+  EXPECT_EQ(spec.get_string_attribute("penumbra:seed"), "18446744073709551557");
+  EXPECT_EQ(spec.get_string_attribute("penumbra:scene"), "scenes/cornell.json");
+  EXPECT_EQ(spec.get_string_attribute("penumbra:integrator"), "whitted");
+  EXPECT_EQ(spec.get_string_attribute("Software"), std::string("penumbra ") + PENUMBRA_VERSION);
+}
+
 TEST_F(ImageIo, PfmRoundTripIsExact) {
   const Image original = gradient(3, 5, 0.1f);
   ASSERT_TRUE(writeImage(path("a.pfm"), original).ok());
