@@ -20,9 +20,13 @@ if(PENUMBRA_HAVE_CUDA)
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
   target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
-  # The smoke kernel is compared bit for bit with the same code on the host,
-  # which never contracts a*b+c into one rounding; neither may the kernel.
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
+  # These kernels run the same PN_HOST_DEVICE code as the host (traversal,
+  # wavefront stages) and are compared with it bit for bit; the host never
+  # contracts a*b+c into one rounding, so neither may the kernels. The first
+  # H100 run, with contraction on, found 11-22 of 20000 hard rays hitting
+  # another triangle than the same traversal on the host.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu ${CMAKE_CURRENT_SOURCE_DIR}/traverse.cu
+                              ${CMAKE_CURRENT_SOURCE_DIR}/wavefront.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
   target_compile_definitions(penumbra_cuda PUBLIC PENUMBRA_HAVE_CUDA=1)
   # GLM's defaulted constructors carry __host__ __device__, which nvcc reports (20012) and ignores.
   target_compile_options(penumbra_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)

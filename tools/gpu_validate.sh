@@ -104,7 +104,13 @@ def pfm(path):
 cpu, gpu = pfm(base + '-cpu.pfm'), pfm(base + '-cuda.pfm')
 mse = float(np.mean((np.clip(cpu, 0, 1) - np.clip(gpu, 0, 1)) ** 2))
 psnr = float('inf') if mse == 0 else 10 * np.log10(1 / mse)
-sc, sg = json.load(open(base + '-cpu.json')), json.load(open(base + '-cuda.json'))
+def flat(tree, prefix=''):
+    out = {}
+    for k, v in tree.items():
+        if isinstance(v, dict): out.update(flat(v, prefix + k + '.'))
+        else: out[prefix + k] = v
+    return out
+sc, sg = flat(json.load(open(base + '-cpu.json'))), flat(json.load(open(base + '-cuda.json')))
 rate = sg.get('rays.mrays_per_second', float('nan'))
 print(f"{name:<26} {sc['render.seconds']:10.3f} {sg['render.seconds']:10.3f} "
       f"{sc['render.seconds'] / sg['render.seconds']:10.1f} {psnr:9.1f} {rate:12.1f}")
@@ -135,11 +141,17 @@ def radiosity(tag):
         rows = list(csv.DictReader(f))
     keys = [k for k in rows[0] if k.startswith('b_')]
     return [[float(r[k]) for k in keys] for r in rows]
+def flat(tree, prefix=''):
+    out = {}
+    for k, v in tree.items():
+        if isinstance(v, dict): out.update(flat(v, prefix + k + '.'))
+        else: out[prefix + k] = v
+    return out
 ref = radiosity('cpu-float')
 print(f"{'run':<12} {'rel. L2 vs cpu':>15} {'ms/iteration':>13} {'GB/s':>8} {'exchange':>10}")
 for tag in ('cpu-float', 'cuda-float', 'cuda-half', 'cuda-bf16'):
     try:
-        b = radiosity(tag); s = json.load(open(f"{work}/{tag}.json"))
+        b = radiosity(tag); s = flat(json.load(open(f"{work}/{tag}.json")))
     except Exception as e:
         print(f"{tag:<12} missing ({e})"); continue
     num = sum((x - y) ** 2 for r, q in zip(b, ref) for x, y in zip(r, q))
