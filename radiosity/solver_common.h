@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "radiosity/gather_kernels.h"
 #include "radiosity/solver.h"
 
 namespace penumbra::detail {
@@ -18,8 +19,11 @@ struct ChannelVectors {
   DVec3 at(std::size_t i) const { return {c[0][i], c[1][i], c[2][i]}; }
 };
 
-/// out_i = sum_j F_ij b_j, rows in parallel.
+/// out_i = sum_j F_ij b_j, rows in parallel, with the fastest kernel this CPU
+/// runs; every kernel gives the same bits (gather_kernels.h).
 void gather(const FormFactorMatrix& f, const ChannelVectors& b, std::vector<DVec3>& out);
+/// The same with a chosen kernel (which must be gatherPathSupported).
+void gather(const FormFactorMatrix& f, const ChannelVectors& b, std::vector<DVec3>& out, GatherPath path);
 double norm(std::span<const DVec3> v);
 /// ||E + rho G - B|| with G = F B already gathered.
 double residualNorm(const RadiositySystem& s, std::span<const DVec3> gathered, std::span<const DVec3> b);
