@@ -5,6 +5,7 @@
 set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device_selection.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/exact_reference.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/hit_compare.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_reference.cpp

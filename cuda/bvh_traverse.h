@@ -33,12 +33,14 @@ struct GpuHit {
 
 namespace detail {
 
-/// A product the compiler may not fuse into an FMA: the edge functions below
-/// must be exact negations of each other for two triangles sharing an edge,
-/// which two roundings give and one fused rounding does not.
-PN_HOST_DEVICE inline float productNoContract(float a, float b) {
+/// A product the compiler may not fuse into an FMA (float or double): the
+/// edge functions below must be exact negations of each other for two
+/// triangles sharing an edge, which two roundings give and one fused rounding does not.
+template <typename Real>
+PN_HOST_DEVICE inline Real productNoContract(Real a, Real b) {
 #if defined(__CUDA_ARCH__)
-  return __fmul_rn(a, b);
+  if constexpr (sizeof(Real) == sizeof(float)) return __fmul_rn(a, b);
+  else return __dmul_rn(a, b);
 #else
   return a * b;
 #endif
@@ -120,13 +122,66 @@ PN_HOST_DEVICE inline bool slabTest(const PreparedRay& r, float loX, float hiX, 
   return enter <= exit;
 }
 
-/// Woop, Benthin & Wald's watertight ray/triangle test; on a hit in (tMin, tFar) sets t, u, v.
+/// The three edge functions of a triangle and the sheared depths of its
+/// vertices, as the sign test and the distance need them.
+struct EdgeFunctions {
+  float eu, ev, ew;
+  float az, bz, cz;  // sz times each vertex's translated kz coordinate
+};
+
+PN_HOST_DEVICE inline double pickDouble(float x, float y, float z, int k) {
+  return double(k == 0 ? x : (k == 1 ? y : z));
+}
+
+/// One vertex translated to the ray's origin and sheared, in double.
+struct ShearedVertex {
+  double x, y, z;
+};
+
+PN_HOST_DEVICE inline ShearedVertex shearInDouble(const Ray& ray, int kx, int ky, int kz, double sx, double sy,
+                                                 double sz, const Float4& p) {
+  const Vec3& o = ray.origin;
+  const double tz = pickDouble(p.x, p.y, p.z, kz) - pickDouble(o.x, o.y, o.z, kz);
+  return {(pickDouble(p.x, p.y, p.z, kx) - pickDouble(o.x, o.y, o.z, kx)) - productNoContract(sx, tz),
+          (pickDouble(p.x, p.y, p.z, ky) - pickDouble(o.x, o.y, o.z, ky)) - productNoContract(sy, tz),
+          productNoContract(sz, tz)};
+}
+
+PN_HOST_DEVICE inline float edgeFunctionInDouble(const ShearedVertex& p, const ShearedVertex& q) {
+  return float(productNoContract(p.x, q.y) - productNoContract(p.y, q.x));
+}
+
+/// The edge functions again, every step in double from the float inputs:
+/// translation exact, the shear's coefficients and the products rounded at
+/// 2^-53 instead of 2^-24. Each vertex is sheared by the same operations in
+/// every triangle that holds it and the products are not fused, so the edge
+/// function of a shared edge is still the exact negation of its neighbour's:
+/// the test stays watertight.
+PN_HOST_DEVICE inline EdgeFunctions edgeFunctionsInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
+                                                          const Float4& v1, const Float4& v2) {
+  const Vec3& d = ray.direction;
+  const double dz = pickDouble(d.x, d.y, d.z, kz);
+  const double sx = pickDouble(d.x, d.y, d.z, kx) / dz, sy = pickDouble(d.x, d.y, d.z, ky) / dz, sz = 1.0 / dz;
+  const ShearedVertex a = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v0);
+  const ShearedVertex b = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v1);
+  const ShearedVertex c = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v2);
+  return {edgeFunctionInDouble(c, b), edgeFunctionInDouble(a, c), edgeFunctionInDouble(b, a),
+          float(a.z), float(b.z), float(c.z)};
+}
+
+/// Woop, Benthin & Wald's watertight ray/triangle test, with a filter: where
+/// an edge function is too close to zero for its float sign to be certain
+/// (the ray passes within rounding of an edge or a vertex), the triangle is
+/// decided again in double (edgeFunctionsInDouble), so that edge and vertex
+/// rays get the answer exact arithmetic gives for these float inputs rather
+/// than whichever way the shear happened to round. On a hit in (tMin, tFar)
+/// sets t, u, v. `ray` is the ray `r` was prepared from.
 /// With RejectNearOrigin, hits within pbrt-v4's rounding bound of t = 0 are
 /// misses (see below); off by default, so the test matches Embree's raw
 /// behaviour that the validation compares against.
 template <bool RejectNearOrigin = false>
-PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, const Float4& v1, const Float4& v2,
-                                        float tFar, float& t, float& u, float& v) {
+PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Ray& ray, const Float4& v0, const Float4& v1,
+                                        const Float4& v2, float tFar, float& t, float& u, float& v) {
   const float a0 = v0.x - r.ox, a1 = v0.y - r.oy, a2 = v0.z - r.oz;
   const float b0 = v1.x - r.ox, b1 = v1.y - r.oy, b2 = v1.z - r.oz;
   const float c0 = v2.x - r.ox, c1 = v2.y - r.oy, c2 = v2.z - r.oz;
@@ -137,16 +192,33 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, 
   float eu = productNoContract(cx, by) - productNoContract(cy, bx);
   float ev = productNoContract(ax, cy) - productNoContract(ay, cx);
   float ew = productNoContract(bx, ay) - productNoContract(by, ax);
-  if (eu == 0.0f || ev == 0.0f || ew == 0.0f) {
-    // On an edge in float: decide in double, where these products are exact.
-    eu = float(double(cx) * double(by) - double(cy) * double(bx));
-    ev = float(double(ax) * double(cy) - double(ay) * double(cx));
-    ew = float(double(bx) * double(ay) - double(by) * double(ax));
+  float az = r.sz * akz, bz = r.sz * bkz, cz = r.sz * ckz;
+  {
+    // A bound on each edge function's error. With u = 2^-24 and T the largest
+    // translated coordinate, a sheared coordinate (translation, the rounded
+    // shear coefficient |s| <= 1, its product, the subtraction) is off by at
+    // most 6 u T; an edge function x1 y2 - y1 x2 over sheared coordinates of
+    // size <= M is then off by 4 M (6 u T) + 2 (6 u T)^2 from its inputs and
+    // 4 u M^2 from its own three roundings. Doubled, for the second-order terms.
+    const float translated = maxf(maxf(maxf(std::fabs(a0), std::fabs(a1)), maxf(std::fabs(a2), std::fabs(b0))),
+                                  maxf(maxf(std::fabs(b1), std::fabs(b2)),
+                                       maxf(maxf(std::fabs(c0), std::fabs(c1)), std::fabs(c2))));
+    const float sheared = maxf(maxf(maxf(std::fabs(ax), std::fabs(ay)), maxf(std::fabs(bx), std::fabs(by))),
+                               maxf(std::fabs(cx), std::fabs(cy)));
+    constexpr float kUnit = 5.9604645e-8f;  // 2^-24
+    const float coordinateError = 6.0f * kUnit * translated;
+    const float bound =
+        2.0f * (4.0f * sheared * coordinateError + 2.0f * coordinateError * coordinateError +
+                4.0f * kUnit * sheared * sheared);
+    if (minf(minf(std::fabs(eu), std::fabs(ev)), std::fabs(ew)) <= bound) {
+      const EdgeFunctions e = edgeFunctionsInDouble(ray, r.kx, r.ky, r.kz, v0, v1, v2);
+      eu = e.eu, ev = e.ev, ew = e.ew, az = e.az, bz = e.bz, cz = e.cz;
+    }
   }
   if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
   const float det = eu + ev + ew;
   if (det == 0.0f) return false;
-  const float tScaled = eu * (r.sz * akz) + ev * (r.sz * bkz) + ew * (r.sz * ckz);
+  const float tScaled = eu * az + ev * bz + ew * cz;
   const float inv = 1.0f / det;
   const float hitT = tScaled * inv;
   if (!(hitT > r.tMin && hitT < tFar)) return false;
@@ -158,7 +230,7 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, 
     // the surface the ray leaves. Embree's test computes that t exactly for
     // axis-aligned planes and misses them; the wavefront renderer turns this
     // on so that its shadow rays agree (cuda/wavefront_view.h).
-    const float maxZ = maxf(maxf(std::fabs(r.sz * akz), std::fabs(r.sz * bkz)), std::fabs(r.sz * ckz));
+    const float maxZ = maxf(maxf(std::fabs(az), std::fabs(bz)), std::fabs(cz));
     const float maxX = maxf(maxf(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
     const float maxY = maxf(maxf(std::fabs(ay), std::fabs(by)), std::fabs(cy));
     const float deltaZ = gammaBound(3) * maxZ;
@@ -179,12 +251,36 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Float4& v0, 
 
 inline constexpr int kTraversalStackSize = 64;
 
+namespace detail {
+
+/// Whether any lane of the warp still running this code has `condition`; on
+/// the host, where a "warp" is the one ray, just `condition`.
+PN_HOST_DEVICE inline bool anyLane(bool condition) {
+#if defined(__CUDA_ARCH__)
+  return __any_sync(__activemask(), condition);
+#else
+  return condition;
+#endif
+}
+
+}  // namespace detail
+
 /// Closest hit (AnyHit false) or the first hit found (AnyHit true) in
 /// (ray.tMin, ray.tMax). Returns whether anything was hit; hit is written
 /// either way (t = +inf, triangle = kNoHit on a miss). RejectNearOrigin: see triangleTest.
-template <bool AnyHit, bool RejectNearOrigin = false>
+///
+/// Any-hit queries traverse speculatively (Aila & Laine 2009, section 3): a
+/// lane that reaches a leaf while others in its warp are still among inner
+/// nodes postpones it and walks on, so that the warp tests leaves together
+/// instead of idling half its lanes. That reorders the leaves, which changes
+/// nothing for an any-hit answer; a closest hit could name the other of two
+/// triangles at exactly one distance, and the host, whose "warp" is one ray,
+/// would then disagree with the kernel, so closest-hit queries do not.
+template <bool AnyHit, bool RejectNearOrigin = false, bool Speculative = AnyHit>
 PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray& ray,
                                        GpuHit& hit) {
+  static_assert(AnyHit || !Speculative, "closest-hit traversal must visit leaves in the host's order");
+  constexpr bool kSpeculative = Speculative;
   constexpr std::int32_t kDone = 0x76543210;  // bottom of the stack; larger than any node index
   const detail::PreparedRay r = detail::prepare(ray);
   hit = {kInfinity, GpuHit::kNoHit, 0.0f, 0.0f};
@@ -192,7 +288,27 @@ PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangl
   std::int32_t stack[kTraversalStackSize];
   int sp = 0;
   stack[0] = kDone;
+  auto pop = [&] {
+    const std::int32_t top = stack[sp];
+    sp = sp > 0 ? sp - 1 : 0;
+    return top;
+  };
   std::int32_t node = 0;
+  std::int32_t postponed = 0;  // a leaf (negative) waiting for the warp; 0: none
+  // Tests one leaf's triangles; true when an any-hit query is answered.
+  auto testLeaf = [&](std::int32_t leaf) {
+    for (std::int32_t i = ~leaf;; ++i) {
+      const GpuTriangle& tri = triangles[i];
+      const Float4 v0 = detail::load(tri.v0), v1 = detail::load(tri.v1), v2 = detail::load(tri.v2);
+      float t, u, v;
+      if (detail::triangleTest<RejectNearOrigin>(r, ray, v0, v1, v2, tFar, t, u, v)) {
+        tFar = t;
+        hit = {t, std::uint32_t(detail::asInt(v0.w)), u, v};
+        if constexpr (AnyHit) return true;
+      }
+      if (detail::asInt(v1.w) != 0) return false;
+    }
+  };
   while (node != kDone) {
     while (node >= 0 && node != kDone) {
       const GpuBvhNode& n = nodes[node];
@@ -202,32 +318,38 @@ PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangl
       const bool hit0 = detail::slabTest(r, xy0.x, xy0.y, xy0.z, xy0.w, z01.x, z01.y, tFar, enter0);
       const bool hit1 = detail::slabTest(r, xy1.x, xy1.y, xy1.z, xy1.w, z01.z, z01.w, tFar, enter1);
       if (!hit0 && !hit1) {
-        node = stack[sp];
-        sp = sp > 0 ? sp - 1 : 0;
-        continue;
-      }
-      std::int32_t next = detail::asInt(hit0 ? links.x : links.y);
-      if (hit0 && hit1) {
-        std::int32_t far = detail::asInt(links.y);
-        if (enter1 < enter0) { const std::int32_t s = next; next = far; far = s; }
-        stack[++sp] = far;
-      }
-      node = next;
-    }
-    while (node < 0) {
-      for (std::int32_t i = ~node;; ++i) {
-        const GpuTriangle& tri = triangles[i];
-        const Float4 v0 = detail::load(tri.v0), v1 = detail::load(tri.v1), v2 = detail::load(tri.v2);
-        float t, u, v;
-        if (detail::triangleTest<RejectNearOrigin>(r, v0, v1, v2, tFar, t, u, v)) {
-          tFar = t;
-          hit = {t, std::uint32_t(detail::asInt(v0.w)), u, v};
-          if constexpr (AnyHit) return true;
+        node = pop();
+      } else {
+        std::int32_t next = detail::asInt(hit0 ? links.x : links.y);
+        if (hit0 && hit1) {
+          std::int32_t far = detail::asInt(links.y);
+          if (enter1 < enter0) { const std::int32_t s = next; next = far; far = s; }
+          stack[++sp] = far;
         }
-        if (detail::asInt(v1.w) != 0) break;
+        node = next;
       }
-      node = stack[sp];
-      sp = sp > 0 ? sp - 1 : 0;
+      if constexpr (kSpeculative) {
+        if (node < 0 && postponed == 0) {
+          postponed = node;
+          node = pop();
+        }
+        if (!detail::anyLane(postponed == 0)) break;
+      }
+    }
+    if constexpr (kSpeculative) {
+      while (postponed < 0) {
+        if (testLeaf(postponed)) return true;
+        postponed = 0;
+        if (node < 0) {
+          postponed = node;
+          node = pop();
+        }
+      }
+    } else {
+      while (node < 0) {
+        testLeaf(node);
+        node = pop();
+      }
     }
   }
   return hit.triangle != GpuHit::kNoHit;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <thread>
+
+#include "cuda/exact_reference.h"
 
 namespace penumbra::cuda {
 
@@ -13,30 +16,57 @@ std::string HitComparison::summary() const {
                 "same-id t err %.2e",
                 rays, 100.0 * sameFraction(), ties, mismatches, referenceFarther, candidateFarther,
                 largestSameTriangleDistanceError);
-  return text;
+  if (!arbitrated) return text;
+  char more[200];
+  std::snprintf(more, sizeof(more),
+                "; in double precision: %zu reference errors, %zu rounding ties, %zu candidate errors, %zu undecided",
+                referenceErrors, roundingTies, candidateErrors, undecided);
+  return std::string(text) + more;
 }
+
+namespace {
+
+enum class Agreement { Same, Tie, Mismatch };
+
+Agreement agreement(const ReferenceHit& reference, const GpuHit& hit) {
+  const bool refHit = reference.triangle != kNoReferenceHit, gotHit = hit.triangle != GpuHit::kNoHit;
+  if (!refHit && !gotHit) return Agreement::Same;
+  if (refHit && gotHit && reference.triangle == hit.triangle) return Agreement::Same;
+  const double scale = std::max(std::fabs(double(reference.t)), std::fabs(double(hit.t)));
+  if (refHit && gotHit && std::fabs(double(reference.t) - double(hit.t)) <= kTieRelativeDistance * scale)
+    return Agreement::Tie;
+  return Agreement::Mismatch;
+}
+
+}  // namespace
 
 HitComparison compareClosestHits(const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits) {
   HitComparison c;
   c.rays = std::min(reference.size(), hits.size());
   c.mismatches = std::max(reference.size(), hits.size()) - c.rays;
   for (std::size_t i = 0; i < c.rays; ++i) {
-    const bool refHit = reference[i].triangle != kNoReferenceHit, gotHit = hits[i].triangle != GpuHit::kNoHit;
-    const double scale = std::max(std::fabs(double(reference[i].t)), std::fabs(double(hits[i].t)));
-    const double difference = std::fabs(double(reference[i].t) - double(hits[i].t));
-    if (!refHit && !gotHit) {
-      ++c.sameTriangle;
-    } else if (refHit && gotHit && reference[i].triangle == hits[i].triangle) {
-      ++c.sameTriangle;
-      if (scale > 0.0) c.largestSameTriangleDistanceError = std::max(c.largestSameTriangleDistanceError, difference / scale);
-    } else if (refHit && gotHit && difference <= kTieRelativeDistance * scale) {
-      ++c.ties;
-    } else {
-      if (c.mismatches == 0) c.firstMismatch = i;
-      ++c.mismatches;
-      const float refT = refHit ? reference[i].t : kInfinity, gotT = gotHit ? hits[i].t : kInfinity;
-      if (refT > gotT) ++c.referenceFarther;
-      else ++c.candidateFarther;
+    switch (agreement(reference[i], hits[i])) {
+      case Agreement::Same:
+        ++c.sameTriangle;
+        if (hits[i].triangle != GpuHit::kNoHit) {
+          const double scale = std::max(std::fabs(double(reference[i].t)), std::fabs(double(hits[i].t)));
+          if (scale > 0.0)
+            c.largestSameTriangleDistanceError = std::max(
+                c.largestSameTriangleDistanceError, std::fabs(double(reference[i].t) - double(hits[i].t)) / scale);
+        }
+        break;
+      case Agreement::Tie:
+        ++c.ties;
+        break;
+      case Agreement::Mismatch: {
+        if (c.mismatches == 0) c.firstMismatch = i;
+        ++c.mismatches;
+        const float refT = reference[i].triangle != kNoReferenceHit ? reference[i].t : kInfinity;
+        const float gotT = hits[i].triangle != GpuHit::kNoHit ? hits[i].t : kInfinity;
+        if (refT > gotT) ++c.referenceFarther;
+        else ++c.candidateFarther;
+        break;
+      }
     }
   }
   return c;
@@ -57,6 +87,61 @@ HitComparison compareOcclusion(const std::vector<std::uint8_t>& reference, const
     }
   }
   return c;
+}
+
+namespace {
+
+/// Sorts each mismatch by which answers exact arithmetic allows. The arbiter
+/// is brute force, so the mismatches are shared out over the host's threads.
+template <typename IsMismatch, typename Plausible>
+void arbitrate(HitComparison& c, std::size_t rays, std::size_t cap, IsMismatch&& isMismatch, Plausible&& plausible) {
+  std::vector<std::size_t> chosen;
+  for (std::size_t i = 0; i < rays && chosen.size() < cap; ++i)
+    if (isMismatch(i)) chosen.push_back(i);
+  enum Verdict : std::uint8_t { kReferenceError, kRoundingTie, kCandidateError };
+  std::vector<std::uint8_t> verdicts(chosen.size());
+  const std::size_t workers =
+      std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, chosen.size()));
+  std::vector<std::thread> threads;
+  for (std::size_t w = 0; w < workers; ++w)
+    threads.emplace_back([&, w] {
+      for (std::size_t k = w; k < chosen.size(); k += workers) {
+        const bool referenceAllowed = plausible(chosen[k], true), candidateAllowed = plausible(chosen[k], false);
+        verdicts[k] = !candidateAllowed ? kCandidateError : (referenceAllowed ? kRoundingTie : kReferenceError);
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  c.arbitrated = true;
+  c.referenceErrors = std::size_t(std::count(verdicts.begin(), verdicts.end(), kReferenceError));
+  c.roundingTies = std::size_t(std::count(verdicts.begin(), verdicts.end(), kRoundingTie));
+  c.candidateErrors = std::size_t(std::count(verdicts.begin(), verdicts.end(), kCandidateError));
+  c.undecided = c.mismatches - chosen.size();
+}
+
+}  // namespace
+
+void arbitrateClosestHits(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays,
+                          const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits,
+                          std::size_t cap) {
+  const std::size_t n = std::min({rays.size(), reference.size(), hits.size()});
+  auto isMismatch = [&](std::size_t i) { return agreement(reference[i], hits[i]) == Agreement::Mismatch; };
+  auto plausible = [&](std::size_t i, bool ofReference) {
+    const std::uint32_t triangle = ofReference ? reference[i].triangle : hits[i].triangle;
+    const double t = ofReference ? reference[i].t : hits[i].t;
+    return exactlyPlausible(vertices, rays[i], triangle == kNoReferenceHit ? ExactHit::kNone : triangle, t);
+  };
+  arbitrate(c, n, cap, isMismatch, plausible);
+}
+
+void arbitrateOcclusion(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays,
+                        const std::vector<std::uint8_t>& reference, const std::vector<std::uint8_t>& occluded,
+                        std::size_t cap) {
+  const std::size_t n = std::min({rays.size(), reference.size(), occluded.size()});
+  auto isMismatch = [&](std::size_t i) { return (reference[i] != 0) != (occluded[i] != 0); };
+  auto plausible = [&](std::size_t i, bool ofReference) {
+    return exactlyPlausibleOcclusion(vertices, rays[i], (ofReference ? reference[i] : occluded[i]) != 0);
+  };
+  arbitrate(c, n, cap, isMismatch, plausible);
 }
 
 }  // namespace penumbra::cuda

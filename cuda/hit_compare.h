@@ -28,10 +28,23 @@ struct HitComparison {
   std::size_t referenceFarther = 0;
   std::size_t candidateFarther = 0;
   double largestSameTriangleDistanceError = 0.0;  // relative, over rays naming the same triangle
+  /// After arbitrate*: each mismatch re-decided in double precision
+  /// (cuda/exact_reference.h). A mismatch where exact arithmetic allows the
+  /// candidate's answer and not the reference's is the reference's error;
+  /// where it allows both (the ray passes within float rounding of an edge or
+  /// an interval end) it is a rounding tie; where it does not allow the
+  /// candidate's, the candidate is wrong. Mismatches past the arbitration cap
+  /// stay undecided and count against the candidate.
+  bool arbitrated = false;
+  std::size_t referenceErrors = 0, roundingTies = 0, candidateErrors = 0, undecided = 0;
 
   double sameFraction() const { return rays ? double(sameTriangle) / double(rays) : 1.0; }
-  /// The acceptance rule: >= 99.99% identical and every difference a tie.
-  bool acceptable() const { return mismatches == 0 && sameFraction() >= 0.9999; }
+  /// The acceptance rule: >= 99.99% identical and every difference a tie,
+  /// or, once arbitrated, a rounding tie or the reference's error.
+  bool acceptable() const {
+    const std::size_t against = arbitrated ? candidateErrors + undecided : mismatches;
+    return against == 0 && sameFraction() >= 0.9999;
+  }
   std::string summary() const;
 };
 
@@ -39,5 +52,15 @@ HitComparison compareClosestHits(const std::vector<ReferenceHit>& reference, con
 
 /// Occlusion answers; a difference counts as a mismatch (there is no distance to tie on).
 HitComparison compareOcclusion(const std::vector<std::uint8_t>& reference, const std::vector<std::uint8_t>& occluded);
+
+/// Re-decides the first `cap` mismatches of `c` (made by the compare above on
+/// these rays over the triangles `vertices`, three per triangle) in double
+/// precision; brute force, so meant for the few mismatches of a batch.
+void arbitrateClosestHits(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays,
+                          const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits,
+                          std::size_t cap = 1000);
+void arbitrateOcclusion(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays,
+                        const std::vector<std::uint8_t>& reference, const std::vector<std::uint8_t>& occluded,
+                        std::size_t cap = 1000);
 
 }  // namespace penumbra::cuda

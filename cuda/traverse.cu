@@ -28,11 +28,11 @@ __device__ inline Ray loadRay(const Ray* rays, int i) {
   return r;
 }
 
-template <bool AnyHit>
+template <bool AnyHit, bool Speculative = AnyHit>
 __device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int i,
                                 GpuHit* hits, std::uint8_t* occluded) {
   GpuHit hit;
-  const bool found = traverseBvh<AnyHit>(nodes, triangles, loadRay(rays, i), hit);
+  const bool found = traverseBvh<AnyHit, false, Speculative>(nodes, triangles, loadRay(rays, i), hit);
   if constexpr (AnyHit) {
     occluded[i] = found ? 1 : 0;
   } else {
@@ -53,7 +53,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode
   if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
 }
 
-template <bool AnyHit>
+template <bool AnyHit, bool Speculative = AnyHit>
 __global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const GpuBvhNode* nodes,
                                                                          const GpuTriangle* triangles,
                                                                          const Ray* rays, int count, GpuHit* hits,
@@ -65,7 +65,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const 
     base = __shfl_sync(0xFFFFFFFFu, base, 0);
     if (base >= count) return;
     const int i = base + lane;
-    if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
+    if (i < count) traceOne<AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
   }
 }
 
@@ -121,6 +121,10 @@ struct DeviceBatch {
       persistentTraceKernel<false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
                                                                  hits.data(), nullptr, counter.data());
       CUDA_CHECK_LAUNCH(persistentTraceKernel<false>);
+    } else if (scheduling == TraceScheduling::PersistentWithoutSpeculation) {
+      persistentTraceKernel<true, false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(),
+                                                                       count, nullptr, occluded.data(), counter.data());
+      CUDA_CHECK_LAUNCH((persistentTraceKernel<true, false>));
     } else {
       persistentTraceKernel<true><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
                                                                 nullptr, occluded.data(), counter.data());

@@ -112,25 +112,47 @@ TEST(GpuBvh, RaysThroughASharedEdgeOrVertexAlwaysHit) {
   }
 }
 
-/// Primary, shadow, diffuse and hard rays on `scene`, GPU layout against Embree.
+/// Closest hits of `rays`: Embree's against the GPU layout's (on the host),
+/// every mismatch (up to `cap`) re-decided in double precision.
+HitComparison closestAgainstEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const GpuBvh& bvh,
+                                   const std::vector<Ray>& rays, std::size_t cap = 1000) {
+  const std::vector<ReferenceHit> reference = embreeClosest(embree, soup, rays);
+  const std::vector<GpuHit> hits = traceClosestOnHost(bvh, rays);
+  HitComparison c = compareClosestHits(reference, hits);
+  arbitrateClosestHits(c, soup.vertices, rays, reference, hits, cap);
+  return c;
+}
+
+HitComparison occlusionAgainstEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const GpuBvh& bvh,
+                                     const std::vector<Ray>& rays, std::size_t cap = 1000) {
+  const std::vector<std::uint8_t> reference = embreeOccluded(embree, rays);
+  const std::vector<std::uint8_t> occluded = traceAnyOnHost(bvh, rays);
+  HitComparison c = compareOcclusion(reference, occluded);
+  arbitrateOcclusion(c, soup.vertices, rays, reference, occluded, cap);
+  return c;
+}
+
+/// Primary, shadow, diffuse and hard rays on `scene`, GPU layout against
+/// Embree. Every mismatch must be a tie, a rounding tie or Embree's error as
+/// the double-precision arbiter (cuda/exact_reference.h) decides it.
 void expectAgreesWithEmbree(const Scene& scene, int imageSize, std::size_t hardCount) {
   const TriangleSoup soup = flattenScene(scene);
   ASSERT_EQ(soup.size(), scene.uniqueTriangleCount());
   const GpuBvh bvh = build(soup.vertices);
-  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
-  ASSERT_TRUE(embree.ok()) << embree.error().message;
+  Result<std::unique_ptr<EmbreeScene>> built = EmbreeScene::build(scene);
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  const EmbreeScene& embree = *built.value();
 
   const std::vector<Ray> primary = primaryRays(scene.camera, imageSize, imageSize);
-  const std::vector<ReferenceHit> primaryHits = embreeClosest(*embree.value(), soup, primary);
-  const HitComparison p = compareClosestHits(primaryHits, traceClosestOnHost(bvh, primary));
+  const std::vector<ReferenceHit> primaryHits = embreeClosest(embree, soup, primary);
+  const HitComparison p = closestAgainstEmbree(embree, soup, bvh, primary);
   EXPECT_TRUE(p.acceptable()) << "primary: " << p.summary();
 
-  const std::vector<Ray> diffuse = diffuseRays(soup, primary, primaryHits, 5);
-  const HitComparison d = compareClosestHits(embreeClosest(*embree.value(), soup, diffuse), traceClosestOnHost(bvh, diffuse));
+  const HitComparison d = closestAgainstEmbree(embree, soup, bvh, diffuseRays(soup, primary, primaryHits, 5));
   EXPECT_TRUE(d.acceptable()) << "diffuse: " << d.summary();
 
   const std::vector<Ray> shadow = shadowRays(soup, primary, primaryHits, scene.bounds(), 6);
-  const HitComparison s = compareOcclusion(embreeOccluded(*embree.value(), shadow), traceAnyOnHost(bvh, shadow));
+  const HitComparison s = occlusionAgainstEmbree(embree, soup, bvh, shadow);
   EXPECT_TRUE(s.acceptable()) << "shadow: " << s.summary();
   // Any-hit and closest-hit must agree on whether something is there.
   const std::vector<GpuHit> shadowClosest = traceClosestOnHost(bvh, shadow);
@@ -138,27 +160,29 @@ void expectAgreesWithEmbree(const Scene& scene, int imageSize, std::size_t hardC
   for (std::size_t i = 0; i < shadow.size(); ++i)
     ASSERT_EQ(shadowAny[i] != 0, shadowClosest[i].triangle != GpuHit::kNoHit) << "shadow ray " << i;
 
-  // Rays leaving a surface: the renderer's secondary rays; strict.
-  const std::vector<Ray> leaving = hardRays(soup, HardRayKind::StartOnSurface, hardCount, 9);
-  const HitComparison l = compareClosestHits(embreeClosest(*embree.value(), soup, leaving), traceClosestOnHost(bvh, leaving));
+  // Rays leaving a surface (the renderer's secondary rays) and grazing rays.
+  const HitComparison l =
+      closestAgainstEmbree(embree, soup, bvh, hardRays(soup, HardRayKind::StartOnSurface, hardCount, 9));
   EXPECT_TRUE(l.acceptable()) << "rays leaving a surface: " << l.summary();
-
-  // Grazing rays: the crossing is defined to about 1e-5 relative, so a few
-  // rays in 10^4 may differ by more than the tie tolerance between two tests.
-  const std::vector<Ray> grazing = hardRays(soup, HardRayKind::Grazing, hardCount, 9);
-  const HitComparison g = compareClosestHits(embreeClosest(*embree.value(), soup, grazing), traceClosestOnHost(bvh, grazing));
+  const HitComparison g = closestAgainstEmbree(embree, soup, bvh, hardRays(soup, HardRayKind::Grazing, hardCount, 9));
   std::printf("  grazing rays: %s\n", g.summary().c_str());
+  // Grazing a bumpy closed mesh, many rays pass two triangles at nearly one
+  // distance, so fewer than 99.99% name the same one; every difference must
+  // still be a tie, a rounding tie or Embree's error.
+  EXPECT_EQ(g.candidateErrors + g.undecided, 0u) << "grazing: " << g.summary();
   EXPECT_GE(g.sameFraction() + double(g.ties) / double(g.rays), 0.998) << "grazing: " << g.summary();
 
-  // At edges and vertices Embree's default triangle test is not watertight
-  // and the two tests part ways: reported, and held to the closed-form rule
-  // in ClosedMeshIsWatertight below instead.
-  const std::vector<Ray> atEdges = hardRays(soup, HardRayKind::AtEdgeOrVertex, hardCount, 9);
-  const HitComparison e = compareClosestHits(embreeClosest(*embree.value(), soup, atEdges), traceClosestOnHost(bvh, atEdges));
+  // At edges and vertices the two tests part ways on many rays (Embree's is
+  // not watertight): too many to arbitrate every one by brute force here, so
+  // the first few hundred are, and none of those may be our error.
+  const HitComparison e =
+      closestAgainstEmbree(embree, soup, bvh, hardRays(soup, HardRayKind::AtEdgeOrVertex, hardCount, 9), 300);
   std::printf("  rays at edges and vertices: %s\n", e.summary().c_str());
-  const std::vector<Ray> along = hardRays(soup, HardRayKind::AlongEdge, hardCount, 9);
-  const HitComparison a = compareOcclusion(embreeOccluded(*embree.value(), along), traceAnyOnHost(bvh, along));
+  EXPECT_EQ(e.candidateErrors, 0u) << "at edges and vertices: " << e.summary();
+  const HitComparison a =
+      occlusionAgainstEmbree(embree, soup, bvh, hardRays(soup, HardRayKind::AlongEdge, hardCount, 9), 300);
   std::printf("  along-edge rays, any hit: %s\n", a.summary().c_str());
+  EXPECT_EQ(a.candidateErrors, 0u) << "along edges: " << a.summary();
 }
 
 TEST(GpuBvh, ClosedMeshIsWatertight) {

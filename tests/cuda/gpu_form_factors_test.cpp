@@ -1,6 +1,9 @@
 // The raycast form factors with the GPU traversal against the CPU raycast
 // method (Embree visibility): the same samples, seeds and rays, so within
-// 1e-6 absolute. The host variant runs the kernels' traversal code on the CPU.
+// 1e-6 absolute, except where a ray passes within float rounding of an edge
+// and the two tracers round it differently; such entries must lie within the
+// bounds exact visibility gives (radiosity/form_factor_agreement.h). The host
+// variant runs the kernels' traversal code on the CPU.
 #include "radiosity/gpu_form_factors.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +13,7 @@
 
 #include "gpu_test_support.h"
 #include "radiosity/embree_visibility.h"
+#include "radiosity/form_factor_agreement.h"
 
 namespace penumbra {
 namespace {
@@ -25,22 +29,6 @@ FormFactorMatrix cpuRaycast(const Scene& scene, const RadiosityMesh& mesh, FormF
   return computeFormFactorMatrix(*method, mesh.size(), counters);
 }
 
-struct Difference {
-  double largest = 0.0;
-  std::size_t entries = 0;  // entries that differ at all
-};
-
-Difference compare(const FormFactorMatrix& a, const FormFactorMatrix& b) {
-  Difference d;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      const double e = std::fabs(double(a(i, j)) - double(b(i, j)));
-      d.largest = std::max(d.largest, e);
-      d.entries += e > 0.0 ? 1 : 0;
-    }
-  return d;
-}
-
 void expectMatchesCpuRaycast(const Scene& scene, double maxElementArea, int samples, const GpuOptions& gpu) {
   Diagnostics diagnostics;
   const RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits{maxElementArea, 0.0}, diagnostics);
@@ -53,12 +41,16 @@ void expectMatchesCpuRaycast(const Scene& scene, double maxElementArea, int samp
   GpuFormFactorFigures figures;
   Result<FormFactorMatrix> gpuF = computeRaycastFormFactorsOnGpu(scene, mesh, options, gpu, gpuCounters, &figures);
   ASSERT_TRUE(gpuF.ok()) << gpuF.error().message;
-  const Difference d = compare(cpu, gpuF.value());
-  std::printf("  %zu elements, %llu rays (%llu batches): %zu of %zu entries differ, largest %.3g; trace %.3f s\n",
+  const FormFactorAgreement d = compareRaycastFormFactors(scene, mesh, options, cpu, gpuF.value(), 1e-6);
+  std::printf("  %zu elements, %llu rays (%llu batches): %zu of %zu entries differ by more than 1e-6 (largest %.3g), "
+              "%zu explained by rays at edges (%zu where Embree's answer is outside exact visibility's bounds), "
+              "%zu unexplained; trace %.3f s\n",
               mesh.size(), static_cast<unsigned long long>(figures.rays),
-              static_cast<unsigned long long>(figures.batches), d.entries, mesh.size() * mesh.size(), d.largest,
-              figures.traceSeconds);
-  EXPECT_LE(d.largest, 1e-6);
+              static_cast<unsigned long long>(figures.batches), d.differing, d.entries, d.largestDifference,
+              d.explained, d.referenceOutside, d.unexplained, figures.traceSeconds);
+  EXPECT_EQ(d.unexplained, 0u) << "largest unexplained difference " << d.largestUnexplained;
+  // Rounding at edges is rare: a handful of entries in millions.
+  EXPECT_LE(d.differing, d.entries / 100000 + 2);
   EXPECT_EQ(gpuCounters.rays, cpuCounters.rays);
 }
 
@@ -67,6 +59,14 @@ TEST(GpuFormFactors, HostTraversalMatchesCpuRaycastOnCornellBox) {
   gpu.traceOnHost = true;
   gpu.raysPerBatch = 50000;  // several batches, so the batching is exercised
   expectMatchesCpuRaycast(cornellBox(), 10000.0, 4, gpu);
+}
+
+TEST(GpuFormFactors, HostTraversalMatchesCpuRaycastOnAFineCornellMesh) {
+  // 2134 elements, 46 M rays: the size at which rays through the blocks'
+  // edges first made the two tracers differ.
+  GpuOptions gpu;
+  gpu.traceOnHost = true;
+  expectMatchesCpuRaycast(cornellBox(), 1000.0, 16, gpu);
 }
 
 /// Two unit squares facing each other at distance 1, and optionally a large

@@ -66,25 +66,32 @@ void expectKernelsAgree(const Scene& scene) {
   const std::vector<Ray> grazing = hardRays(soup, HardRayKind::Grazing, 10000, 4);
   hard.insert(hard.end(), grazing.begin(), grazing.end());
   const std::vector<GpuHit> host = traceClosestOnHost(bvh.value(), hard);
-  for (TraceScheduling scheduling : {TraceScheduling::OneRayPerThread, TraceScheduling::PersistentThreads}) {
+  for (TraceScheduling scheduling : {TraceScheduling::OneRayPerThread, TraceScheduling::PersistentThreads,
+                                     TraceScheduling::PersistentWithoutSpeculation}) {
     const Result<std::vector<GpuHit>> gpu = traceClosest(bvh.value(), rays, scheduling);
     ASSERT_TRUE(gpu.ok()) << gpu.error().message;
-    const HitComparison c = compareClosestHits(reference, gpu.value());
+    HitComparison c = compareClosestHits(reference, gpu.value());
+    arbitrateClosestHits(c, soup.vertices, rays, reference, gpu.value());
     EXPECT_TRUE(c.acceptable()) << c.summary();
-    // The kernel runs the host's code; FMA contraction may move t by an ulp,
-    // and so, rarely, the choice between two triangles at an edge.
+    // The kernel runs the host's code, built without FMA contraction
+    // (cuda/CMakeLists.txt): the same roundings, so the same answers.
     const Result<std::vector<GpuHit>> gpuHard = traceClosest(bvh.value(), hard, scheduling);
     ASSERT_TRUE(gpuHard.ok()) << gpuHard.error().message;
     std::vector<ReferenceHit> hostAsReference(host.size());
     for (std::size_t i = 0; i < host.size(); ++i) hostAsReference[i] = {host[i].t, host[i].triangle};
     const HitComparison h = compareClosestHits(hostAsReference, gpuHard.value());
-    EXPECT_LE(h.mismatches, hard.size() / 10000) << "kernel vs host traversal on hard rays: " << h.summary();
+    EXPECT_EQ(h.mismatches + h.ties, 0u) << "kernel vs host traversal on hard rays: " << h.summary();
 
     const std::vector<Ray> shadow = shadowRays(soup, primary, primaryHits, scene.bounds(), 8);
     const Result<std::vector<std::uint8_t>> any = traceAny(bvh.value(), shadow, scheduling);
     ASSERT_TRUE(any.ok()) << any.error().message;
-    const HitComparison s = compareOcclusion(embreeOccluded(*embree.value(), shadow), any.value());
+    const std::vector<std::uint8_t> shadowReference = embreeOccluded(*embree.value(), shadow);
+    HitComparison s = compareOcclusion(shadowReference, any.value());
+    arbitrateOcclusion(s, soup.vertices, shadow, shadowReference, any.value());
     EXPECT_TRUE(s.acceptable()) << "shadow: " << s.summary();
+    // Speculation reorders the leaves a lane tests, never the answer.
+    EXPECT_EQ(compareOcclusion(traceAnyOnHost(bvh.value(), shadow), any.value()).mismatches, 0u)
+        << "kernel vs host any-hit traversal";
   }
 }
 

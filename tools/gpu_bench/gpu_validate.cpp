@@ -73,6 +73,9 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
   return run;
 }
 
+/// Mismatches per row re-decided in double precision (brute force over the triangles).
+constexpr std::size_t kArbitrationCap = 400;
+
 void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const EmbreeScene& embree,
               const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query, bool timeIt) {
   const EmbreeRun reference = traceEmbree(embree, soup, rays, query);
@@ -81,18 +84,25 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
     const Result<std::vector<GpuHit>> gpu = traceClosest(bvh, rays);
     if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
     c = compareClosestHits(reference.hits, gpu.value());
+    arbitrateClosestHits(c, soup.vertices, rays, reference.hits, gpu.value(), kArbitrationCap);
   } else {
     const Result<std::vector<std::uint8_t>> gpu = traceAny(bvh, rays);
     if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
     c = compareOcclusion(reference.occluded, gpu.value());
+    arbitrateOcclusion(c, soup.vertices, rays, reference.occluded, gpu.value(), kArbitrationCap);
   }
-  // Edge, vertex and grazing rays are reported, not judged: Embree's default
-  // triangle test is not watertight (see tests/cuda/bvh_build_test.cpp).
+  // Every mismatch is re-decided in double precision (cuda/exact_reference.h)
+  // up to kArbitrationCap rays. Rays aimed at edges and vertices and along
+  // edges disagree with Embree too often for all of them to be arbitrated by
+  // brute force: there none of the arbitrated may be ours, the rest is
+  // reported. Grazing rays pass two triangles at nearly one distance too often
+  // for 99.99% to name the same one: there every mismatch must be arbitrated.
   const std::string k(kind);
-  const bool strict = k == "primary" || k == "shadow" || k == "diffuse" || k == "start-surface";
-  const bool ok = c.acceptable();
-  if (strict) allPassed = allPassed && ok;
-  double persistent = 0.0, simple = 0.0;
+  const bool sampled = k == "edge/vertex" || k == "along-edge";
+  const bool ok = sampled ? c.candidateErrors == 0
+                          : (k == "grazing" ? c.candidateErrors + c.undecided == 0 : c.acceptable());
+  allPassed = allPassed && ok;
+  double persistent = 0.0, simple = 0.0, plain = 0.0;
   if (timeIt) {
     TraceBenchOptions options;
     const Result<TraceTiming> p = timeTrace(bvh, rays, query, options);
@@ -100,11 +110,22 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
     const Result<TraceTiming> s = timeTrace(bvh, rays, query, options);
     if (p) persistent = p->mraysPerSecond();
     if (s) simple = s->mraysPerSecond();
+    if (query == TraceQuery::Any) {
+      // What speculative any-hit traversal gains, in the same run.
+      options.scheduling = TraceScheduling::PersistentWithoutSpeculation;
+      const Result<TraceTiming> n = timeTrace(bvh, rays, query, options);
+      if (n) plain = n->mraysPerSecond();
+    }
   }
   const double bestGpu = std::max(persistent, simple);
-  row("%-12s %-14s %9zu %9.5f %7zu %6zu %6zu %4s | %9.1f %9.1f %8.1f %7.1fx", sceneName, kind, rays.size(),
-      100.0 * c.sameFraction(), c.ties, c.mismatches, c.referenceFarther, ok ? "ok" : (strict ? "FAIL" : "info"), persistent, simple,
+  row("%-12s %-14s %9zu %9.5f %7zu %6zu | %6zu %6zu %6zu %6zu %4s | %9.1f %9.1f %8.1f %7.1fx", sceneName, kind,
+      rays.size(),
+      100.0 * c.sameFraction(), c.ties, c.mismatches, c.referenceErrors, c.roundingTies, c.candidateErrors,
+      c.undecided, ok ? "ok" : "FAIL", persistent, simple,
       reference.mraysPerSecond, reference.mraysPerSecond > 0 ? bestGpu / reference.mraysPerSecond : 0.0);
+  if (plain > 0.0)
+    row("%-12s %-14s persistent without speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, plain,
+        persistent / plain);
 }
 
 void traversalScene(const char* name, const Scene& scene, int width, int height) {
@@ -193,7 +214,9 @@ int run() {
     return 2;
   }
   row("device: %s", deviceDescription(0).c_str());
-  table.push_back("scene        rays               count    ident%    ties   mism refFar      | GPU-pers Mr/s GPU-1/thr Embree(CPU)  GPU/Embree");
+  table.push_back("scene        rays               count    ident%    ties   mism | refErr rndTie ourErr undec      | GPU-pers Mr/s GPU-1/thr Embree(CPU)  GPU/Embree");
+  table.push_back("  (mism: neither the same triangle nor a tie; each re-decided in double precision, up to "
+                  + std::to_string(kArbitrationCap) + " per row: Embree's error, a rounding tie at an edge, ours, or undecided)");
   std::printf("%s\n", table.back().c_str());
 
   Diagnostics diagnostics;

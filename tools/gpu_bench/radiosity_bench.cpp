@@ -11,6 +11,7 @@
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
 #include "radiosity/embree_visibility.h"
+#include "radiosity/form_factor_agreement.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/gpu_form_factors.h"
 
@@ -43,22 +44,16 @@ void formFactorRow(const Scene& scene, double maxElementArea, int samples) {
   Result<FormFactorMatrix> gpuF = computeRaycastFormFactorsOnGpu(scene, mesh, options, gpu, gpuCounters, &figures);
   const double gpuSeconds = seconds(start);
   if (!gpuF) return fail(gpuF.error().message);
-  double largest = 0.0;
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < mesh.size(); ++i)
-    for (std::size_t j = 0; j < mesh.size(); ++j) {
-      const double e = std::fabs(double(cpu(i, j)) - double(gpuF.value()(i, j)));
-      largest = std::max(largest, e);
-      differing += e > 0.0 ? 1 : 0;
-    }
-  const bool ok = largest <= 1e-6 && cpuCounters.rays == gpuCounters.rays;
+  const FormFactorAgreement d = compareRaycastFormFactors(scene, mesh, options, cpu, gpuF.value(), 1e-6);
+  const bool ok = d.acceptable() && cpuCounters.rays == gpuCounters.rays;
   allPassed = allPassed && ok;
   const double rays = double(cpuCounters.rays);
   row("raycast F  cornell n=%-5zu s=%-2d %10.0f rays | CPU(Embree) %7.1f Mr/s | GPU end-to-end %7.1f Mr/s %5.1fx, "
-      "kernel %8.1f Mr/s | differing %zu of %zu, max |dF| %.2e %s",
+      "kernel %8.1f Mr/s | %zu of %zu off by > 1e-6 (max %.2e): %zu explained by rays at edges (Embree outside "
+      "exact bounds on %zu), %zu unexplained %s",
       mesh.size(), samples, rays, rays / cpuSeconds * 1e-6, rays / gpuSeconds * 1e-6, cpuSeconds / gpuSeconds,
-      figures.traceSeconds > 0 ? double(figures.rays) / figures.traceSeconds * 1e-6 : 0.0, differing,
-      mesh.size() * mesh.size(), largest, ok ? "ok" : "FAIL");
+      figures.traceSeconds > 0 ? double(figures.rays) / figures.traceSeconds * 1e-6 : 0.0, d.differing, d.entries,
+      d.largestDifference, d.explained, d.referenceOutside, d.unexplained, ok ? "ok" : "FAIL");
 }
 
 /// 1 GPU against `gpus` (virtual: all device 0) on a float system, 30 iterations.
