@@ -9,15 +9,23 @@
 
 namespace penumbra {
 
-PN_HOST_DEVICE inline bool intersectSpan(const Sphere& s, const Ray& ray, SolidSpan& span) {
+/// The two roots of a ray's line with a sphere, t0 <= t1, and what the
+/// normals at them are computed from.
+struct SphereRoots {
+  float t0 = 0.0f, t1 = 0.0f;
+  Vec3 foot{0.0f};          // the foot of the perpendicular from the centre onto the line
+  float discOverA = 0.0f;   // (b'^2 - a c) / a, half a chord squared
+  float a = 0.0f;           // |d|^2
+};
+
+PN_HOST_DEVICE inline bool sphereRoots(const Sphere& s, const Ray& ray, SphereRoots& roots) {
   const Vec3& d = ray.direction;
   const Vec3 f = ray.origin - s.center;
   const float a = glm::dot(d, d);
   const float halfB = glm::dot(f, d);
-  // The foot of the perpendicular from the centre onto the line.
   const Vec3 foot = f - (halfB / a) * d;
   const float r2 = s.radius * s.radius;
-  const float discOverA = r2 - glm::dot(foot, foot);  // (b'^2 - a c) / a, half a chord squared
+  const float discOverA = r2 - glm::dot(foot, foot);
   if (discOverA < 0.0f) return false;
   const float c = glm::dot(f, f) - r2;
   const float q = -(halfB + std::copysign(std::sqrt(a * discOverA), halfB));
@@ -31,10 +39,17 @@ PN_HOST_DEVICE inline bool intersectSpan(const Sphere& s, const Ray& ray, SolidS
     t0 = t1;
     t1 = swapped;
   }
+  roots = {t0, t1, foot, discOverA, a};
+  return true;
+}
+
+PN_HOST_DEVICE inline bool intersectSpan(const Sphere& s, const Ray& ray, SolidSpan& span) {
+  SphereRoots r;
+  if (!sphereRoots(s, ray, r)) return false;
   // Normals from the foot plus half the chord: accurate even when t*d is huge.
-  const Vec3 halfChord = (std::sqrt(discOverA) / std::sqrt(a)) * d;
-  span.enter = {t0, glm::normalize(foot - halfChord)};
-  span.exit = {t1, glm::normalize(foot + halfChord)};
+  const Vec3 halfChord = (std::sqrt(r.discOverA) / std::sqrt(r.a)) * ray.direction;
+  span.enter = {r.t0, glm::normalize(r.foot - halfChord)};
+  span.exit = {r.t1, glm::normalize(r.foot + halfChord)};
   return true;
 }
 

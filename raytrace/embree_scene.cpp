@@ -49,7 +49,7 @@ std::string meshName(const TriangleMesh& mesh, std::size_t index) {
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(const Scene& scene) : scene_(&scene) {}
+EmbreeScene::EmbreeScene(const Scene& scene, EmbreeBuildOptions options) : scene_(&scene), options_(options) {}
 
 EmbreeScene::~EmbreeScene() {
   if (top_) rtcReleaseScene(top_);
@@ -58,8 +58,8 @@ EmbreeScene::~EmbreeScene() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-Result<std::unique_ptr<EmbreeScene>> EmbreeScene::build(const Scene& scene) {
-  std::unique_ptr<EmbreeScene> es(new EmbreeScene(scene));
+Result<std::unique_ptr<EmbreeScene>> EmbreeScene::build(const Scene& scene, EmbreeBuildOptions options) {
+  std::unique_ptr<EmbreeScene> es(new EmbreeScene(scene, options));
   try {
     if (Status s = es->buildAll(); !s) return Error{s.message()};
   } catch (const std::bad_alloc&) {

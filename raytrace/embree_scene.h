@@ -55,7 +55,8 @@ struct SurfaceHit {
   Vec3 pError;    // bound on |p - exact point| per axis, for offsetRayOrigin
   Vec3 ng;        // unit geometric normal; the front side (CCW winding, outside of a solid)
   Vec3 ns;        // unit shading normal, in ng's hemisphere; ng when the surface is flat-shaded
-  Vec2 uv;        // surface parameters (mesh uvs, or the triangle's barycentrics)
+  Vec2 uv;        // surface parameters (mesh uvs, or the triangle's barycentrics); for polygons and
+                  // spheres only where the material has an image texture, else (0, 0)
   float t;        // ray parameter of p
   MaterialId material;
   bool frontFace;          // dot(ray.direction, ng) < 0
@@ -79,10 +80,20 @@ struct EmbreeMemory {
 /// together deeper into the BVH; incoherent ones split into single rays sooner.
 enum class Coherence : std::uint8_t { Coherent, Incoherent };
 
+/// How Embree builds the scene.
+struct EmbreeBuildOptions {
+  /// Spheres under a similarity transform become Embree's own sphere
+  /// primitives (raytrace/native_spheres.h) instead of user-geometry
+  /// callbacks when the scene has at least this many of them; 0 forces them.
+  /// Embree 3.13.5's sphere BVH traced slower than the callbacks below about
+  /// a thousand spheres (bench/whitted.md, 2026-12-15).
+  std::size_t nativeSphereMinimum = 1024;
+};
+
 class EmbreeScene {
  public:
   /// Builds the BVHs. Runs in the caller's TBB arena, so its thread limits apply.
-  static Result<std::unique_ptr<EmbreeScene>> build(const Scene& scene);
+  static Result<std::unique_ptr<EmbreeScene>> build(const Scene& scene, EmbreeBuildOptions options = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -109,13 +120,15 @@ class EmbreeScene {
   /// Triangles Embree holds (instanced meshes once) and triangles as rays see them.
   std::size_t uniqueTriangles() const { return uniqueTriangles_; }
   std::size_t instancedTriangles() const { return instancedTriangles_; }
+  /// Analytic spheres traced as Embree's sphere primitives (EmbreeBuildOptions::nativeSphereMinimum).
+  std::size_t nativeSphereCount() const;
   /// The top-level Embree scene, for benchmarks that trace it with bare Embree calls.
   RTCScene rtcScene() const { return top_; }
 
   struct ShapeGeometry;  // the user geometry's data, defined in embree_shapes.h
 
  private:
-  explicit EmbreeScene(const Scene& scene);
+  EmbreeScene(const Scene& scene, EmbreeBuildOptions options);
   Status buildAll();
   Status addMeshes();
   Status addPolygons();
@@ -142,6 +155,7 @@ class EmbreeScene {
   };
 
   const Scene* scene_;
+  EmbreeBuildOptions options_;
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   std::vector<RTCScene> meshScenes_;  // per Scene::meshes entry; null where the mesh sits in top_ directly

@@ -99,9 +99,11 @@ SurfaceHit EmbreeScene::polygonSurface(const Ray& ray, const RayHit& hit) const 
   // front of a polygon by its first three vertices, whatever the triangulation.
   s.ng = polygonNormals_[polygon];
   s.ns = s.ng;
-  s.uv = polygonUv(scene_->polygons[polygon].vertices, s.p);
-  s.t = hit.t;
   s.material = scene_->polygons[polygon].material;
+  // Only image textures read uv (checkers use the point): the projection is spent on those alone.
+  s.uv = scene_->materials[s.material].diffuseTexture >= 0 ? polygonUv(scene_->polygons[polygon].vertices, s.p)
+                                                           : Vec2(0.0f);
+  s.t = hit.t;
   s.frontFace = glm::dot(ray.direction, s.ng) < 0.0f;
   s.kind = SurfaceKind::Polygon;
   s.object = polygon;

@@ -33,6 +33,8 @@
 // The tree's rules (children, shadow rays, transparent shadows) are
 // raytrace/whitted_tree.h's, which the GPU wavefront renderer shares.
 #include <algorithm>
+#include <new>
+#include <optional>
 
 #include "engine/rng.h"
 #include "raytrace/area_lights.h"
@@ -40,6 +42,7 @@
 #include "raytrace/dielectric.h"
 #include "raytrace/direct_lighting.h"
 #include "raytrace/embree_scene.h"
+#include "raytrace/guided_filter.h"
 #include "raytrace/integrator.h"
 #include "raytrace/media_stack.h"
 #include "raytrace/phong.h"
@@ -64,6 +67,13 @@ struct TreeNode {
 union TreeSlot {
   TreeSlot() {}
   TreeNode node;
+};
+
+/// A material slot left unconstructed until a textured or checkered hit
+/// needs its own copy; plain materials are shaded in place.
+union MaterialSlot {
+  MaterialSlot() {}
+  Material material;
 };
 
 class WhittedIntegrator final : public Integrator {
@@ -98,12 +108,18 @@ class WhittedIntegrator final : public Integrator {
 
   bool anyTransmissive_ = false;
   FresnelMode fresnel_ = FresnelMode::Exact;
+  /// The context's filter with a guided CDF search, and the filter it was made
+  /// for: a context with another filter gets the plain one.
+  std::optional<GuidedFilter> guidedFilter_;
+  const Filter* guidedFor_ = nullptr;
 };
 
 Status WhittedIntegrator::prepare(const RenderContext& context, Stats& /*stats*/) {
   if (context.settings.fresnel == "exact") fresnel_ = FresnelMode::Exact;
   else if (context.settings.fresnel == "schlick") fresnel_ = FresnelMode::Schlick;
   else return Error{"fresnel is \"" + context.settings.fresnel + "\"; it must be exact or schlick"};
+  guidedFilter_.emplace(*context.filter);
+  guidedFor_ = context.filter;
   anyTransmissive_ = std::any_of(context.scene->materials.begin(), context.scene->materials.end(),
                                  [](const Material& m) { return m.hasTransmission(); });
   return {};
@@ -168,7 +184,9 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     ++lanes;
     rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s);
     const CameraSample c =
-        cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
+        guidedFor_ == context.filter
+            ? cameraSample(*context.camera, *guidedFilter_, block.px[i], block.py[i], s % count, count, rngs[i])
+            : cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
     rays[i] = c.ray;
     weights[i] = c.filterWeight;
   }
@@ -178,12 +196,17 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
 
   // Trees is large but only its used slots are touched: no per-sample clearing.
   Trees trees;
-  TreeNode node[16];
+  TreeNode node[16];  // default-initialised: every media stack starts empty
   bool live[16];
   for (int i = 0; i < 16; ++i) {
     trees.size[i] = 0;
     live[i] = active[i];
-    if (live[i]) node[i] = TreeNode{rays[i], Rgb(1.0f), 0, MediaStack{}};
+    if (!live[i]) continue;
+    // Field by field, leaving the empty media stack as it is: a value-initialised
+    // MediaStack{} zeroes all its slots, a cost per camera ray that showed in the profile.
+    node[i].ray = rays[i];
+    node[i].weight = Rgb(1.0f);
+    node[i].depth = 0;
   }
   Ray next[16];
   for (bool first = true;; first = false) {
@@ -216,7 +239,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
   const int maxDepth = std::min(settings.maxDepth, kWhittedMaxTreeDepth);
 
   SurfaceHit surfaces[16];
-  Material locals[16];
+  MaterialSlot locals[16];
   ShadingPoint points[16];
   Rgb weights[16];
   bool hit[16], lit[16];
@@ -235,9 +258,14 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
     }
     if (h.frontFace && m.isEmissive()) radiance[i] += weights[i] * m.emission;
     if (!m.hasDiffuse() && !m.hasSpecular()) continue;
-    locals[i] = m;
-    locals[i].diffuse = m.diffuseAt(h.p, h.ng, h.uv, context.scene->textures);
-    points[i] = makeShadingPoint(h, n.ray, locals[i]);
+    // diffuseAt is the material's own diffuse without a texture or checker.
+    const Material* shaded = &m;
+    if (m.diffuseTexture >= 0 || m.checkerScale > 0.0f) {
+      Material& local = *new (&locals[i].material) Material(m);
+      local.diffuse = m.diffuseAt(h.p, h.ng, h.uv, context.scene->textures);
+      shaded = &local;
+    }
+    points[i] = makeShadingPoint(h, n.ray, *shaded);
     lit[i] = true;
   }
   Rgb direct[16];
@@ -252,7 +280,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
     if (lit[i]) {
       const Rgb ambient =
           context.indirectDiffuse ? context.indirectDiffuse->incidentRadiance(h) : Rgb(settings.ambient);
-      radiance[i] += weight * (direct[i] + ambient * locals[i].diffuse);
+      radiance[i] += weight * (direct[i] + ambient * points[i].material->diffuse);
     }
 
     // Children are pushed only when both rules let them through; cuts are counted once per branch.

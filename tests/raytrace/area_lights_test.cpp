@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "engine/rng.h"
 #include "raytrace/lambert.h"
 #include "raytrace/test_scenes.h"
@@ -133,6 +135,39 @@ TEST(AreaLights, SceneWithoutEmittersHasNoLights) {
   EXPECT_TRUE(lights.empty());
   AreaLightSample s;
   EXPECT_FALSE(lights.sample(Vec3(0, 2, 0), 0.5f, Vec2(0.5f), s));
+}
+
+/// AreaLights::sample takes its own branch-free path for triangles; it must
+/// give what the sampling shared with the GPU renderer gives, bit for bit.
+TEST(AreaLights, SamplesAreTheSharedSamplersBits) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f, 4.0f, 3.0f)));
+  addPolygon(scene, {{-1, 1, 3}, {1, 1, 3}, {0, 2.5f, 3.5f}}, addEmitter(scene, "slanted", Rgb(2.0f)));
+  addShape(scene, Sphere{Vec3(3, 1, 0), 0.5f}, addEmitter(scene, "ball", Rgb(1.0f)),
+           Transform::translate(Vec3(0, 1, 0)) * Transform::scale(Vec3(1, 2, 1)));
+  const AreaLights lights = AreaLights::build(scene);
+  const AreaEmitterSet set = gatherAreaEmitters(scene);
+  const auto shapeAt = [&](std::uint32_t i) {
+    const ShapeInstance& s = scene.shapes[i];
+    return EmitterShape{&s.shape, &s.worldFromObject, s.worldFromObject.isIdentity()};
+  };
+  auto bits = [](const void* a, const void* b, std::size_t n) { return std::memcmp(a, b, n) == 0; };
+  Pcg32 rng(23, 2);
+  int sampled = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 ref(4.0f * rng.nextFloat() - 2.0f, 3.0f * rng.nextFloat() - 1.0f, 4.0f * rng.nextFloat() - 2.0f);
+    const float uSelect = rng.nextFloat();
+    const Vec2 u(rng.nextFloat(), rng.nextFloat());
+    AreaLightSample a{}, b{};
+    const bool ok = lights.sample(ref, uSelect, u, a);
+    ASSERT_EQ(ok, sampleAreaEmitters(set.view(), shapeAt, ref, uSelect, u, b)) << i;
+    if (!ok) continue;
+    ++sampled;
+    ASSERT_TRUE(bits(&a.p, &b.p, sizeof a.p) && bits(&a.n, &b.n, sizeof a.n)) << i;
+    ASSERT_TRUE(bits(&a.radiance, &b.radiance, sizeof a.radiance) && bits(&a.pdf, &b.pdf, sizeof a.pdf)) << i;
+    ASSERT_EQ(a.emitter, b.emitter) << i;
+  }
+  EXPECT_GT(sampled, 50000);
 }
 
 }  // namespace
