@@ -10,8 +10,8 @@ block faces, light), of each patch's area-mean radiosity B from a fine reference
 analytic form factors, Gauss-Seidel to 1e-9, at the finest element area (--reference-area).
 Patch means compare meshes of different element counts; the element-level detail is not scored.
 
-  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra            # some 10 minutes on 2 cores
-  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra --quick    # about a minute
+  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra            # under a minute on 2 cores
+  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra --quick    # a few seconds
 
 Needs Debian's python3-matplotlib (which brings numpy); run it with /usr/bin/python3.
 """
