@@ -130,7 +130,7 @@ TEST(PathTracerValidation, RadiosityDisplayMatchesPerWallAndConvergesWithElement
   const auto pixels = wallPixels(scene);
   for (const char* wall : kWalls) EXPECT_GE(pixels.at(wall).size(), 20u) << wall;
   std::pair<double, double> errors[2];
-  const double areas[2] = {20000.0, 2500.0};  // 131 and 897 elements
+  const double areas[2] = {20000.0, 1250.0};  // 131 and 1674 elements
   for (int k = 0; k < 2; ++k) {
     const SharedRadiosity solved = solveCornell(areas[k], false);
     Result<RenderOutput> out = renderRadiositySolution(scene, solved, quiet(scene, "radiosity", 4));
@@ -140,12 +140,10 @@ TEST(PathTracerValidation, RadiosityDisplayMatchesPerWallAndConvergesWithElement
                 100 * errors[k].second);
   }
   // Measured (Release, 2 cores): 131 elements, walls -5.7% to -11.6% (mean 8.3%); 897 elements, -2.0% to
-  // -3.4% (mean 2.6%); 1398 elements (2500 + one adaptive pass), largest 3.0%, mean 1.7%. The deficit is the
-  // constant elements' first-order leak where an element straddles a shadow or contact edge (the blocks'
-  // footprints, the light's rim), so it falls with the element size; the 3% per wall is reached on three of
-  // the five walls at 897 elements, and in the mean over walls. Finer meshes cost more than this test may.
-  EXPECT_LT(errors[1].second, 0.03);
-  EXPECT_LT(errors[1].first, 0.04);
+  // -3.4% (mean 2.6%); 1674 elements, -0.9% to -2.1% (mean 1.5%). The deficit is the constant elements'
+  // first-order leak where an element straddles a shadow or contact edge (the blocks' footprints, the
+  // light's rim), so it falls with the element size; at 1674 elements every wall is within 3%.
+  EXPECT_LT(errors[1].first, 0.03);
   EXPECT_LT(errors[1].second, 0.5 * errors[0].second);
   EXPECT_LT(errors[1].first, 0.5 * errors[0].first);
 }
