@@ -157,6 +157,37 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
            TraceQuery::Any, false);
 }
 
+/// The builder's two knobs against the three ray kinds on one scene: which
+/// leaf size and traversal cost the kernels like (answers are not compared
+/// here; any valid BVH gives the same hits).
+void bvhVariants(const char* name, const Scene& scene, int width, int height) {
+  const TriangleSoup soup = flattenScene(scene);
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  if (!embree) { std::printf("error: %s\n", embree.error().message.c_str()); allPassed = false; return; }
+  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
+  const EmbreeRun reference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
+  const std::vector<Ray> shadow = shadowRays(soup, primary, reference.hits, scene.bounds(), 2);
+  const std::vector<Ray> diffuse = diffuseRays(soup, primary, reference.hits, 3);
+  const std::pair<int, float> variants[] = {{4, 1.0f}, {2, 1.0f}, {8, 1.0f}, {4, 0.5f}, {4, 2.0f}};
+  for (const auto& [leaf, cost] : variants) {
+    BvhBuildOptions options;
+    options.maxLeafTriangles = leaf;
+    options.traversalCost = cost;
+    const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices, options);
+    if (!bvh) { std::printf("error: %s\n", bvh.error().message.c_str()); allPassed = false; return; }
+    double mrays[3] = {0.0, 0.0, 0.0};
+    const std::vector<Ray>* sets[3] = {&primary, &shadow, &diffuse};
+    for (int k = 0; k < 3; ++k) {
+      const Result<TraceTiming> t = timeTrace(bvh.value(), *sets[k], k == 1 ? TraceQuery::Any : TraceQuery::Closest);
+      if (t) mrays[k] = t->mraysPerSecond();
+    }
+    row("%-12s BVH leaf <= %d, traversal cost %.1f: %6zu nodes, %5.1f bytes/triangle, SAH %6.1f | primary %7.1f "
+        "shadow %7.1f diffuse %7.1f Mr/s",
+        name, leaf, double(cost), bvh->stats.nodes, bvh->stats.bytesPerTriangle(), bvh->stats.sahCost, mrays[0],
+        mrays[1], mrays[2]);
+  }
+}
+
 /// Every precision on one random system: a full solve against the double
 /// reference (error, iterations, convergence history), then 40 iterations back
 /// to back for the timing, against copy bandwidth and cuBLAS SGEMM.
@@ -227,6 +258,7 @@ int run() {
   traversalScene("sphere-100k", makeBumpySphereScene(100000), 1920, 1080);
   traversalScene("sphere-1M", makeBumpySphereScene(1000000), 1920, 1080);
   traversalScene("soup-1M", makeTriangleSoupScene(1000000, 5), 1920, 1080);
+  bvhVariants("sphere-1M", makeBumpySphereScene(1000000), 1920, 1080);
   std::printf("  (traversal took %.1f s)\n", seconds(start));
 
   std::string error;
