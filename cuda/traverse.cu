@@ -8,66 +8,17 @@
 #include "cuda/check.h"
 #include "cuda/device.h"
 #include "cuda/device_buffer.h"
+#include "cuda/trace_kernels.cuh"
+#include "cuda/traverse_contracted.h"
 
 namespace penumbra::cuda {
 
 namespace {
 
-constexpr int kThreadsPerBlock = 128;
-constexpr int kWarpSize = 32;
-
-/// Ray is 32 bytes at a 32-byte stride from a cudaMalloc base: two 16-byte loads.
-__device__ inline Ray loadRay(const Ray* rays, int i) {
-  const float4* p = reinterpret_cast<const float4*>(rays + i);
-  const float4 a = __ldg(p), b = __ldg(p + 1);
-  Ray r;
-  r.origin = Vec3(a.x, a.y, a.z);
-  r.tMin = a.w;
-  r.direction = Vec3(b.x, b.y, b.z);
-  r.tMax = b.w;
-  return r;
-}
-
-template <bool AnyHit, bool Speculative = AnyHit>
-__device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int i,
-                                GpuHit* hits, std::uint8_t* occluded) {
-  GpuHit hit;
-  const bool found = traverseBvh<AnyHit, false, Speculative>(nodes, triangles, loadRay(rays, i), hit);
-  if constexpr (AnyHit) {
-    occluded[i] = found ? 1 : 0;
-  } else {
-    float4 out;
-    out.x = hit.t;
-    out.y = __uint_as_float(hit.triangle);
-    out.z = hit.u;
-    out.w = hit.v;
-    reinterpret_cast<float4*>(hits)[i] = out;
-  }
-}
-
-template <bool AnyHit>
-__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode* nodes, const GpuTriangle* triangles,
-                                                               const Ray* rays, int count, GpuHit* hits,
-                                                               std::uint8_t* occluded) {
-  const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
-  if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
-}
-
-template <bool AnyHit, bool Speculative = AnyHit>
-__global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const GpuBvhNode* nodes,
-                                                                         const GpuTriangle* triangles,
-                                                                         const Ray* rays, int count, GpuHit* hits,
-                                                                         std::uint8_t* occluded, int* nextRay) {
-  const int lane = int(threadIdx.x) & (kWarpSize - 1);
-  for (;;) {
-    int base = 0;
-    if (lane == 0) base = atomicAdd(nextRay, kWarpSize);
-    base = __shfl_sync(0xFFFFFFFFu, base, 0);
-    if (base >= count) return;
-    const int i = base + lane;
-    if (i < count) traceOne<AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
-  }
-}
+using kernels::kThreadsPerBlock;
+using kernels::kWarpSize;
+using kernels::persistentTraceKernel;
+using kernels::traceKernel;
 
 /// What one launch needs resident on the device.
 struct DeviceBatch {
@@ -117,10 +68,16 @@ struct DeviceBatch {
     }
     CUDA_CHECK(cudaMemsetAsync(counter.data(), 0, sizeof(int)));
     const int blocks = std::min(persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
-    if (query == TraceQuery::Closest) {
+    if (query == TraceQuery::Closest && scheduling == TraceScheduling::PersistentWithContraction) {
+      return launchContractedPersistentClosest(nodes.data(), triangles.data(), rays.data(), count, hits.data(),
+                                               counter.data(), blocks);
+    } else if (query == TraceQuery::Closest) {
       persistentTraceKernel<false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
                                                                  hits.data(), nullptr, counter.data());
       CUDA_CHECK_LAUNCH(persistentTraceKernel<false>);
+    } else if (scheduling == TraceScheduling::PersistentWithContraction) {
+      return launchContractedPersistentAny(nodes.data(), triangles.data(), rays.data(), count, occluded.data(),
+                                           counter.data(), blocks);
     } else if (scheduling == TraceScheduling::PersistentWithoutSpeculation) {
       persistentTraceKernel<true, false><<<blocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(),
                                                                        count, nullptr, occluded.data(), counter.data());

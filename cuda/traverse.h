@@ -20,9 +20,17 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 /// One ray per thread in a grid that covers the batch, or Aila & Laine's
 /// persistent threads: a grid that just fills the GPU, whose warps take 32
 /// rays at a time from a global atomic counter until the batch is done.
-/// Any-hit queries traverse speculatively (cuda/bvh_traverse.h);
-/// PersistentWithoutSpeculation turns that off, for measuring what it gains.
-enum class TraceScheduling : std::uint8_t { OneRayPerThread, PersistentThreads, PersistentWithoutSpeculation };
+/// Any-hit queries traverse speculatively (cuda/bvh_traverse.h). Two variants
+/// of the persistent kernels exist for measuring: PersistentWithoutSpeculation
+/// (any-hit without it) and PersistentWithContraction (both queries built with
+/// FMA contraction, which the others are not: their answers then may name the
+/// other of two triangles at one distance than the host's traversal does).
+enum class TraceScheduling : std::uint8_t {
+  OneRayPerThread,
+  PersistentThreads,
+  PersistentWithoutSpeculation,
+  PersistentWithContraction,
+};
 
 /// The closest hit of every ray, in TriangleSoup numbering (GpuHit::triangle).
 Result<std::vector<GpuHit>> traceClosest(const GpuBvh& bvh, const std::vector<Ray>& rays,

@@ -76,6 +76,34 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
 /// Mismatches per row re-decided in double precision (brute force over the triangles).
 constexpr std::size_t kArbitrationCap = 400;
 
+/// The persistent kernels built with FMA contraction: their speed, and their
+/// answers against the uncontracted kernels' (ties at one distance allowed,
+/// nothing else: see cuda/traverse_contracted.h).
+void contractionRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const std::vector<Ray>& rays,
+                    TraceQuery query, double uncontractedMrays) {
+  HitComparison c;
+  if (query == TraceQuery::Closest) {
+    const Result<std::vector<GpuHit>> plain = traceClosest(bvh, rays);
+    const Result<std::vector<GpuHit>> fused = traceClosest(bvh, rays, TraceScheduling::PersistentWithContraction);
+    if (!plain || !fused) { std::printf("error: contracted kernels failed\n"); allPassed = false; return; }
+    std::vector<ReferenceHit> asReference(plain->size());
+    for (std::size_t i = 0; i < plain->size(); ++i) asReference[i] = {plain.value()[i].t, plain.value()[i].triangle};
+    c = compareClosestHits(asReference, fused.value());
+  } else {
+    const Result<std::vector<std::uint8_t>> plain = traceAny(bvh, rays);
+    const Result<std::vector<std::uint8_t>> fused = traceAny(bvh, rays, TraceScheduling::PersistentWithContraction);
+    if (!plain || !fused) { std::printf("error: contracted kernels failed\n"); allPassed = false; return; }
+    c = compareOcclusion(plain.value(), fused.value());
+  }
+  TraceBenchOptions options;
+  options.scheduling = TraceScheduling::PersistentWithContraction;
+  const Result<TraceTiming> t = timeTrace(bvh, rays, query, options);
+  const double mrays = t ? t->mraysPerSecond() : 0.0;
+  row("%-12s %-14s with FMA contraction %9.1f Mr/s (%.2fx); against without: %zu ties, %zu mismatches %s", sceneName,
+      kind, mrays, uncontractedMrays > 0.0 ? mrays / uncontractedMrays : 0.0, c.ties, c.mismatches,
+      c.mismatches == 0 ? "ok" : "(contraction changes answers)");
+}
+
 void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const EmbreeScene& embree,
               const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query, bool timeIt) {
   const EmbreeRun reference = traceEmbree(embree, soup, rays, query);
@@ -126,6 +154,7 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
   if (plain > 0.0)
     row("%-12s %-14s persistent without speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, plain,
         persistent / plain);
+  if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, persistent);
 }
 
 void traversalScene(const char* name, const Scene& scene, int width, int height) {

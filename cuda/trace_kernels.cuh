@@ -1,0 +1,71 @@
+#pragma once
+// The traversal kernels' thread scheduling, for the .cu files that launch
+// them (traverse.cu, and traverse_contracted.cu, which compiles them again
+// with FMA contraction for measuring). Device code: include from .cu files
+// only. Internal linkage, so that each file's kernels are its own even where
+// they are compiled with other flags.
+#include <cstdint>
+
+#include "cuda/bvh_traverse.h"
+
+namespace penumbra::cuda::kernels {
+namespace {
+
+constexpr int kThreadsPerBlock = 128;
+constexpr int kWarpSize = 32;
+
+/// Ray is 32 bytes at a 32-byte stride from a cudaMalloc base: two 16-byte loads.
+__device__ inline Ray loadRay(const Ray* rays, int i) {
+  const float4* p = reinterpret_cast<const float4*>(rays + i);
+  const float4 a = __ldg(p), b = __ldg(p + 1);
+  Ray r;
+  r.origin = Vec3(a.x, a.y, a.z);
+  r.tMin = a.w;
+  r.direction = Vec3(b.x, b.y, b.z);
+  r.tMax = b.w;
+  return r;
+}
+
+template <bool AnyHit, bool Speculative = AnyHit>
+__device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int i,
+                                GpuHit* hits, std::uint8_t* occluded) {
+  GpuHit hit;
+  const bool found = traverseBvh<AnyHit, false, Speculative>(nodes, triangles, loadRay(rays, i), hit);
+  if constexpr (AnyHit) {
+    occluded[i] = found ? 1 : 0;
+  } else {
+    float4 out;
+    out.x = hit.t;
+    out.y = __uint_as_float(hit.triangle);
+    out.z = hit.u;
+    out.w = hit.v;
+    reinterpret_cast<float4*>(hits)[i] = out;
+  }
+}
+
+template <bool AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode* nodes, const GpuTriangle* triangles,
+                                                               const Ray* rays, int count, GpuHit* hits,
+                                                               std::uint8_t* occluded) {
+  const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
+  if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
+}
+
+template <bool AnyHit, bool Speculative = AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const GpuBvhNode* nodes,
+                                                                         const GpuTriangle* triangles,
+                                                                         const Ray* rays, int count, GpuHit* hits,
+                                                                         std::uint8_t* occluded, int* nextRay) {
+  const int lane = int(threadIdx.x) & (kWarpSize - 1);
+  for (;;) {
+    int base = 0;
+    if (lane == 0) base = atomicAdd(nextRay, kWarpSize);
+    base = __shfl_sync(0xFFFFFFFFu, base, 0);
+    if (base >= count) return;
+    const int i = base + lane;
+    if (i < count) traceOne<AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
+  }
+}
+
+}  // namespace
+}  // namespace penumbra::cuda::kernels
