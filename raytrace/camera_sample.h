@@ -16,10 +16,8 @@ struct CameraSample {
 
 /// Sample `index` of `count` of pixel (x, y). Draws four numbers from rng:
 /// the jitter within the sample's stratum, then the lens position.
-/// `filter` is a Filter or anything with its sample(Vec2) (GuidedFilter).
-template <typename PixelFilter>
-inline CameraSample cameraSample(const CameraFrame& camera, const PixelFilter& filter, int x, int y,
-                                 std::uint32_t index, std::uint32_t count, Pcg32& rng) {
+inline CameraSample cameraSample(const CameraFrame& camera, const Filter& filter, int x, int y, std::uint32_t index,
+                                 std::uint32_t count, Pcg32& rng) {
   const float jx = rng.nextFloat();
   const float jy = rng.nextFloat();
   const FilterSample f = filter.sample(stratifiedSample2D(index, count, Vec2(jx, jy)));

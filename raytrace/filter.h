@@ -17,6 +17,15 @@
 //                                                               lobes give negative weights
 //
 // The arithmetic is raytrace/filter_table.h's, which the GPU renderer shares.
+// On the CPU a guide table stands in front of the tabulated filters' CDF
+// search: the binary search over 257 entries is a chain of eight dependent
+// loads for every axis of every camera sample, and the guide (the bin each of
+// 1024 equal steps of u falls in) narrows it to the one or two bins under u's
+// step. The result is FilterView::sample1D's to the bit
+// (tests/raytrace/filter_guide_test.cpp).
+#include <cstdint>
+#include <vector>
+
 #include "engine/math.h"
 #include "engine/settings.h"
 #include "engine/status.h"
@@ -31,6 +40,9 @@ struct FilterSample {
 
 class Filter {
  public:
+  /// Steps of u per guide table: a power of two, so u * kGuideSteps is exact.
+  static constexpr int kGuideSteps = 1024;
+
   /// Refuses radii that are not positive and finite.
   static Result<Filter> make(FilterKind kind, float radius);
 
@@ -46,10 +58,14 @@ class Filter {
 
  private:
   Filter(FilterKind kind, float radius);
+  float sample1D(float u, float& weight) const;
 
   FilterKind kind_;
   float radius_;
-  FilterTable table_;  // gaussian and mitchell only
+  FilterTable table_;                 // gaussian and mitchell only
+  std::vector<std::uint16_t> guide_;  // kGuideSteps + 1 bins, tabulated filters only
+  float gaussianInv_ = 0.0f;          // 1 / (2 sigma^2)
+  float gaussianEdge_ = 0.0f;         // exp(-r^2 / (2 sigma^2)), the value the gaussian is shifted down by
 };
 
 // filterName (for messages and stats) is raytrace/filter_table.h's.

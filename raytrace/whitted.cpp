@@ -34,7 +34,6 @@
 // raytrace/whitted_tree.h's, which the GPU wavefront renderer shares.
 #include <algorithm>
 #include <new>
-#include <optional>
 
 #include "engine/rng.h"
 #include "raytrace/area_lights.h"
@@ -42,7 +41,6 @@
 #include "raytrace/dielectric.h"
 #include "raytrace/direct_lighting.h"
 #include "raytrace/embree_scene.h"
-#include "raytrace/guided_filter.h"
 #include "raytrace/integrator.h"
 #include "raytrace/media_stack.h"
 #include "raytrace/phong.h"
@@ -108,18 +106,12 @@ class WhittedIntegrator final : public Integrator {
 
   bool anyTransmissive_ = false;
   FresnelMode fresnel_ = FresnelMode::Exact;
-  /// The context's filter with a guided CDF search, and the filter it was made
-  /// for: a context with another filter gets the plain one.
-  std::optional<GuidedFilter> guidedFilter_;
-  const Filter* guidedFor_ = nullptr;
 };
 
 Status WhittedIntegrator::prepare(const RenderContext& context, Stats& /*stats*/) {
   if (context.settings.fresnel == "exact") fresnel_ = FresnelMode::Exact;
   else if (context.settings.fresnel == "schlick") fresnel_ = FresnelMode::Schlick;
   else return Error{"fresnel is \"" + context.settings.fresnel + "\"; it must be exact or schlick"};
-  guidedFilter_.emplace(*context.filter);
-  guidedFor_ = context.filter;
   anyTransmissive_ = std::any_of(context.scene->materials.begin(), context.scene->materials.end(),
                                  [](const Material& m) { return m.hasTransmission(); });
   return {};
@@ -184,9 +176,7 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     ++lanes;
     rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s);
     const CameraSample c =
-        guidedFor_ == context.filter
-            ? cameraSample(*context.camera, *guidedFilter_, block.px[i], block.py[i], s % count, count, rngs[i])
-            : cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
+        cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
     rays[i] = c.ray;
     weights[i] = c.filterWeight;
   }

@@ -7,7 +7,7 @@ Renders scenes/cornell-glass.json with the Whitted integrator over max-depth
 reference rendered in the same run. Writes a CSV table, a markdown table and a
 PNG plot (render time against RMSE and relative L2).
 
-  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra           # 512x512, long
+  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra           # 512x512, some 25 minutes on 2 cores
   tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --quick   # 128x128, about a minute on 2 cores
   tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --size 256 --reference-spp 2048 \
       --out bench/speed_accuracy_256   # every setting of the full study at 256x256, some 10 minutes on 2 cores
