@@ -45,15 +45,6 @@ Crossing crossInDouble(const std::vector<Vec3>& vertices, std::size_t triangle, 
   return c;
 }
 
-template <typename Visit>
-void forEachCrossing(const std::vector<Vec3>& vertices, const Ray& ray, Visit&& visit) {
-  const std::size_t triangles = vertices.size() / 3;
-  for (std::size_t i = 0; i < triangles; ++i) {
-    const Crossing c = crossInDouble(vertices, i, ray);
-    if (c.exists) visit(i, c);
-  }
-}
-
 /// A hit a float tracer must report: inside the triangle and the interval by more than rounding.
 bool certain(const Ray& ray, const Crossing& c) {
   return c.insideBy > c.edgeSlack && c.t > double(ray.tMin) + c.tSlack && c.t < double(ray.tMax) - c.tSlack;
@@ -66,43 +57,23 @@ bool possible(const Ray& ray, const Crossing& c) {
 
 }  // namespace
 
-ExactHit exactClosestHit(const std::vector<Vec3>& vertices, const Ray& ray) {
-  ExactHit best;
-  best.t = ray.tMax;
-  forEachCrossing(vertices, ray, [&](std::size_t i, const Crossing& c) {
-    if (c.insideBy >= 0.0 && c.t > ray.tMin && c.t < best.t) best = {c.t, std::uint32_t(i), c.insideBy};
-  });
-  if (!best.hit()) best.t = kInfinity;
-  return best;
+ExactAnswers::ExactAnswers(const std::vector<Vec3>& vertices, const Ray& ray) : closestCertain_(kInfinity) {
+  const std::size_t triangles = vertices.size() / 3;
+  for (std::size_t i = 0; i < triangles; ++i) {
+    const Crossing c = crossInDouble(vertices, i, ray);
+    if (!c.exists) continue;
+    if (possible(ray, c)) possible_.push_back(std::uint32_t(i));
+    if (certain(ray, c)) {
+      anyCertain_ = true;
+      if (c.t < closestCertain_) closestCertain_ = c.t, closestCertainSlack_ = c.tSlack;
+    }
+  }
 }
 
-std::vector<ExactHit> exactHits(const std::vector<Vec3>& vertices, const Ray& ray) {
-  std::vector<ExactHit> hits;
-  forEachCrossing(vertices, ray, [&](std::size_t i, const Crossing& c) {
-    if (c.insideBy >= 0.0 && c.t > ray.tMin && c.t < ray.tMax) hits.push_back({c.t, std::uint32_t(i), c.insideBy});
-  });
-  return hits;
-}
-
-bool exactlyPlausible(const std::vector<Vec3>& vertices, const Ray& ray, std::uint32_t triangle, double t) {
-  double closestCertain = kInfinity, closestCertainSlack = 0.0;
-  bool namedIsPossible = false;
-  forEachCrossing(vertices, ray, [&](std::size_t i, const Crossing& c) {
-    if (certain(ray, c) && c.t < closestCertain) closestCertain = c.t, closestCertainSlack = c.tSlack;
-    if (i == triangle && possible(ray, c)) namedIsPossible = true;
-  });
-  if (triangle == ExactHit::kNone) return closestCertain == kInfinity;
-  // A possible hit, and not behind a certain one (unless at one distance with it).
-  return namedIsPossible && t <= closestCertain + closestCertainSlack;
-}
-
-bool exactlyPlausibleOcclusion(const std::vector<Vec3>& vertices, const Ray& ray, bool occluded) {
-  bool anyCertain = false, anyPossible = false;
-  forEachCrossing(vertices, ray, [&](std::size_t, const Crossing& c) {
-    anyCertain = anyCertain || certain(ray, c);
-    anyPossible = anyPossible || possible(ray, c);
-  });
-  return occluded ? anyPossible : !anyCertain;
+bool ExactAnswers::allowsClosest(std::uint32_t triangle, double t) const {
+  if (triangle == kNoTriangle) return !anyCertain_;
+  const bool named = std::find(possible_.begin(), possible_.end(), triangle) != possible_.end();
+  return named && t <= closestCertain_ + closestCertainSlack_;
 }
 
 }  // namespace penumbra::cuda

@@ -12,31 +12,28 @@
 
 namespace penumbra::cuda {
 
-struct ExactHit {
-  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  double t = 0.0;
-  std::uint32_t triangle = kNone;  // soup numbering; kNone on a miss
-  /// How far inside the triangle the hit is: its smallest barycentric. Near 0
-  /// the ray passes through an edge or a vertex, where only the rounding of a
-  /// float tracer decides which neighbour it names.
-  double insideBy = 0.0;
-  bool hit() const { return triangle != kNone; }
+/// What exact arithmetic allows a float tracer to answer for one ray, from
+/// one pass over the triangles. A hit is certain when it lies inside its
+/// triangle and the ray's interval by more than float rounding can move it,
+/// possible when it lies inside both to within that rounding.
+class ExactAnswers {
+ public:
+  static constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
+
+  ExactAnswers(const std::vector<Vec3>& vertices, const Ray& ray);
+
+  /// A closest hit naming `triangle` at distance t, or a miss (kNoTriangle):
+  /// a possible hit not behind a certain one (unless at one distance with it),
+  /// or a miss where no hit is certain.
+  bool allowsClosest(std::uint32_t triangle, double t) const;
+  /// An any-hit answer: occluded where some hit is possible, clear where none is certain.
+  bool allowsOcclusion(bool occluded) const { return occluded ? !possible_.empty() : !anyCertain_; }
+
+ private:
+  std::vector<std::uint32_t> possible_;  // triangles a tracer may report
+  bool anyCertain_ = false;
+  double closestCertain_;                // distance of the nearest certain hit; +inf without one
+  double closestCertainSlack_ = 0.0;     // how far rounding can move it
 };
-
-/// The closest hit in (tMin, tMax) over the triangles of `vertices` (three per triangle).
-ExactHit exactClosestHit(const std::vector<Vec3>& vertices, const Ray& ray);
-
-/// Every triangle hit in (tMin, tMax), for an any-hit query: the ray is
-/// occluded when this is not empty.
-std::vector<ExactHit> exactHits(const std::vector<Vec3>& vertices, const Ray& ray);
-
-/// Whether a float tracer's hit at distance t (or a miss, triangle kNone) is
-/// one exact arithmetic could give to within float rounding: the same
-/// triangle, or one the ray passes at the same distance, or, for a hit the
-/// exact test puts within rounding of the ray's ends or of an edge, either answer.
-bool exactlyPlausible(const std::vector<Vec3>& vertices, const Ray& ray, std::uint32_t triangle, double t);
-
-/// The same for an any-hit answer.
-bool exactlyPlausibleOcclusion(const std::vector<Vec3>& vertices, const Ray& ray, bool occluded);
 
 }  // namespace penumbra::cuda

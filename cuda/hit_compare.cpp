@@ -93,10 +93,12 @@ namespace {
 
 /// Sorts each mismatch by which answers exact arithmetic allows. The arbiter
 /// is brute force, so the mismatches are shared out over the host's threads.
-template <typename IsMismatch, typename Plausible>
-void arbitrate(HitComparison& c, std::size_t rays, std::size_t cap, IsMismatch&& isMismatch, Plausible&& plausible) {
+/// `allowed(i, answers)` says whether answers permit (reference, candidate) for ray i.
+template <typename IsMismatch, typename Allowed>
+void arbitrate(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays, std::size_t count,
+               std::size_t cap, IsMismatch&& isMismatch, Allowed&& allowed) {
   std::vector<std::size_t> chosen;
-  for (std::size_t i = 0; i < rays && chosen.size() < cap; ++i)
+  for (std::size_t i = 0; i < count && chosen.size() < cap; ++i)
     if (isMismatch(i)) chosen.push_back(i);
   enum Verdict : std::uint8_t { kReferenceError, kRoundingTie, kCandidateError };
   std::vector<std::uint8_t> verdicts(chosen.size());
@@ -106,7 +108,8 @@ void arbitrate(HitComparison& c, std::size_t rays, std::size_t cap, IsMismatch&&
   for (std::size_t w = 0; w < workers; ++w)
     threads.emplace_back([&, w] {
       for (std::size_t k = w; k < chosen.size(); k += workers) {
-        const bool referenceAllowed = plausible(chosen[k], true), candidateAllowed = plausible(chosen[k], false);
+        const ExactAnswers answers(vertices, rays[chosen[k]]);
+        const auto [referenceAllowed, candidateAllowed] = allowed(chosen[k], answers);
         verdicts[k] = !candidateAllowed ? kCandidateError : (referenceAllowed ? kRoundingTie : kReferenceError);
       }
     });
@@ -125,12 +128,12 @@ void arbitrateClosestHits(HitComparison& c, const std::vector<Vec3>& vertices, c
                           std::size_t cap) {
   const std::size_t n = std::min({rays.size(), reference.size(), hits.size()});
   auto isMismatch = [&](std::size_t i) { return agreement(reference[i], hits[i]) == Agreement::Mismatch; };
-  auto plausible = [&](std::size_t i, bool ofReference) {
-    const std::uint32_t triangle = ofReference ? reference[i].triangle : hits[i].triangle;
-    const double t = ofReference ? reference[i].t : hits[i].t;
-    return exactlyPlausible(vertices, rays[i], triangle == kNoReferenceHit ? ExactHit::kNone : triangle, t);
+  static_assert(kNoReferenceHit == ExactAnswers::kNoTriangle && GpuHit::kNoHit == ExactAnswers::kNoTriangle);
+  auto allowed = [&](std::size_t i, const ExactAnswers& answers) {
+    return std::pair{answers.allowsClosest(reference[i].triangle, reference[i].t),
+                     answers.allowsClosest(hits[i].triangle, hits[i].t)};
   };
-  arbitrate(c, n, cap, isMismatch, plausible);
+  arbitrate(c, vertices, rays, n, cap, isMismatch, allowed);
 }
 
 void arbitrateOcclusion(HitComparison& c, const std::vector<Vec3>& vertices, const std::vector<Ray>& rays,
@@ -138,10 +141,10 @@ void arbitrateOcclusion(HitComparison& c, const std::vector<Vec3>& vertices, con
                         std::size_t cap) {
   const std::size_t n = std::min({rays.size(), reference.size(), occluded.size()});
   auto isMismatch = [&](std::size_t i) { return (reference[i] != 0) != (occluded[i] != 0); };
-  auto plausible = [&](std::size_t i, bool ofReference) {
-    return exactlyPlausibleOcclusion(vertices, rays[i], (ofReference ? reference[i] : occluded[i]) != 0);
+  auto allowed = [&](std::size_t i, const ExactAnswers& answers) {
+    return std::pair{answers.allowsOcclusion(reference[i] != 0), answers.allowsOcclusion(occluded[i] != 0)};
   };
-  arbitrate(c, n, cap, isMismatch, plausible);
+  arbitrate(c, vertices, rays, n, cap, isMismatch, allowed);
 }
 
 }  // namespace penumbra::cuda

@@ -31,8 +31,8 @@ Bounds exactBounds(const std::vector<Vec3>& triangles, const RadiosityMesh& mesh
       low[k] = high[k] = 1;
       continue;
     }
-    const bool mayBeOccluded = cuda::exactlyPlausibleOcclusion(triangles, *ray, true);
-    const bool mayBeVisible = cuda::exactlyPlausibleOcclusion(triangles, *ray, false);
+    const cuda::ExactAnswers answers(triangles, *ray);
+    const bool mayBeOccluded = answers.allowsOcclusion(true), mayBeVisible = answers.allowsOcclusion(false);
     low[k] = mayBeVisible && !mayBeOccluded ? 1 : 0;
     high[k] = mayBeVisible ? 1 : 0;
   }

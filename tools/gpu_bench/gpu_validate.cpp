@@ -77,23 +77,23 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
 constexpr std::size_t kArbitrationCap = 400;
 
 /// The persistent kernels built with FMA contraction: their speed, and their
-/// answers against the uncontracted kernels' (ties at one distance allowed,
-/// nothing else: see cuda/traverse_contracted.h).
+/// answers against the uncontracted kernels' (`plainHits` or `plainOccluded`,
+/// as traceRow traced them; ties at one distance allowed, nothing else: see
+/// cuda/traverse_contracted.h).
 void contractionRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const std::vector<Ray>& rays,
-                    TraceQuery query, double uncontractedMrays) {
+                    TraceQuery query, const std::vector<GpuHit>& plainHits,
+                    const std::vector<std::uint8_t>& plainOccluded, double uncontractedMrays) {
   HitComparison c;
   if (query == TraceQuery::Closest) {
-    const Result<std::vector<GpuHit>> plain = traceClosest(bvh, rays);
     const Result<std::vector<GpuHit>> fused = traceClosest(bvh, rays, TraceScheduling::PersistentWithContraction);
-    if (!plain || !fused) { std::printf("error: contracted kernels failed\n"); allPassed = false; return; }
-    std::vector<ReferenceHit> asReference(plain->size());
-    for (std::size_t i = 0; i < plain->size(); ++i) asReference[i] = {plain.value()[i].t, plain.value()[i].triangle};
+    if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
+    std::vector<ReferenceHit> asReference(plainHits.size());
+    for (std::size_t i = 0; i < plainHits.size(); ++i) asReference[i] = {plainHits[i].t, plainHits[i].triangle};
     c = compareClosestHits(asReference, fused.value());
   } else {
-    const Result<std::vector<std::uint8_t>> plain = traceAny(bvh, rays);
     const Result<std::vector<std::uint8_t>> fused = traceAny(bvh, rays, TraceScheduling::PersistentWithContraction);
-    if (!plain || !fused) { std::printf("error: contracted kernels failed\n"); allPassed = false; return; }
-    c = compareOcclusion(plain.value(), fused.value());
+    if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
+    c = compareOcclusion(plainOccluded, fused.value());
   }
   TraceBenchOptions options;
   options.scheduling = TraceScheduling::PersistentWithContraction;
@@ -108,16 +108,20 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
               const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query, bool timeIt) {
   const EmbreeRun reference = traceEmbree(embree, soup, rays, query);
   HitComparison c;
+  std::vector<GpuHit> gpuHits;
+  std::vector<std::uint8_t> gpuOccluded;
   if (query == TraceQuery::Closest) {
-    const Result<std::vector<GpuHit>> gpu = traceClosest(bvh, rays);
+    Result<std::vector<GpuHit>> gpu = traceClosest(bvh, rays);
     if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
-    c = compareClosestHits(reference.hits, gpu.value());
-    arbitrateClosestHits(c, soup.vertices, rays, reference.hits, gpu.value(), kArbitrationCap);
+    gpuHits = std::move(gpu.value());
+    c = compareClosestHits(reference.hits, gpuHits);
+    arbitrateClosestHits(c, soup.vertices, rays, reference.hits, gpuHits, kArbitrationCap);
   } else {
-    const Result<std::vector<std::uint8_t>> gpu = traceAny(bvh, rays);
+    Result<std::vector<std::uint8_t>> gpu = traceAny(bvh, rays);
     if (!gpu) { std::printf("error: %s\n", gpu.error().message.c_str()); allPassed = false; return; }
-    c = compareOcclusion(reference.occluded, gpu.value());
-    arbitrateOcclusion(c, soup.vertices, rays, reference.occluded, gpu.value(), kArbitrationCap);
+    gpuOccluded = std::move(gpu.value());
+    c = compareOcclusion(reference.occluded, gpuOccluded);
+    arbitrateOcclusion(c, soup.vertices, rays, reference.occluded, gpuOccluded, kArbitrationCap);
   }
   // Every mismatch is re-decided in double precision (cuda/exact_reference.h)
   // up to kArbitrationCap rays. Rays aimed at edges and vertices and along
@@ -154,7 +158,7 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
   if (plain > 0.0)
     row("%-12s %-14s persistent without speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, plain,
         persistent / plain);
-  if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, persistent);
+  if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
 }
 
 void traversalScene(const char* name, const Scene& scene, int width, int height) {
