@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__) && !defined(__CUDA_ARCH__)
+#include <xmmintrin.h>
+#endif
+
 #include "engine/math.h"
 
 namespace penumbra {
@@ -73,7 +77,21 @@ PN_HOST_DEVICE inline float uniformConePdf(float cosThetaMax) { return 1.0f / (2
 /// Barycentrics (b0, b1, b2) uniform over a triangle, by Heitz's
 /// low-distortion map ("A Low-Distortion Map Between Triangle and Square",
 /// 2019): it keeps strata compact where the sqrt map would shear them.
+/// On the CPU the two cases are selects, not a branch: which of u.x, u.y is
+/// smaller is a coin toss per sample, and the mispredictions showed in the
+/// Whitted tracer's profile. The same operations on the same values (halving
+/// is exact either way), so the same bits as the branch the GPU runs. Written
+/// with SSE because compilers turn plain selects back into the branch.
 PN_HOST_DEVICE inline Vec3 sampleUniformTriangle(Vec2 u) {
+#if defined(__SSE2__) && !defined(__CUDA_ARCH__)
+  const __m128 x = _mm_set_ss(u.x), y = _mm_set_ss(u.y);
+  const __m128 xSmaller = _mm_cmplt_ss(x, y);
+  const __m128 half = _mm_mul_ss(_mm_min_ss(x, y), _mm_set_ss(0.5f));
+  const __m128 b0 = _mm_or_ps(_mm_and_ps(xSmaller, half), _mm_andnot_ps(xSmaller, _mm_sub_ss(x, half)));
+  const __m128 b1 = _mm_or_ps(_mm_and_ps(xSmaller, _mm_sub_ss(y, half)), _mm_andnot_ps(xSmaller, half));
+  const float f0 = _mm_cvtss_f32(b0), f1 = _mm_cvtss_f32(b1);
+  return Vec3(f0, f1, 1.0f - f0 - f1);
+#else
   float b0, b1;
   if (u.x < u.y) {
     b0 = u.x / 2.0f;
@@ -83,6 +101,7 @@ PN_HOST_DEVICE inline Vec3 sampleUniformTriangle(Vec2 u) {
     b0 = u.x - b1;
   }
   return Vec3(b0, b1, 1.0f - b0 - b1);
+#endif
 }
 
 /// Veach's power heuristic (beta = 2): the MIS weight of a sample drawn

@@ -265,3 +265,32 @@ TEST(Distribution1D, LeadingZerosAllZerosAndFrequencies) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+TEST(SampleUniformTriangle, SelectsGiveTheBranchsBits) {
+  // Heitz's map written as the branch the GPU runs; the CPU's selects must
+  // give the same floats, ties (u.x == u.y) and the ends of [0, 1) included.
+  auto branch = [](Vec2 u) {
+    float b0, b1;
+    if (u.x < u.y) {
+      b0 = u.x / 2.0f;
+      b1 = u.y - b0;
+    } else {
+      b1 = u.y / 2.0f;
+      b0 = u.x - b1;
+    }
+    return Vec3(b0, b1, 1.0f - b0 - b1);
+  };
+  std::vector<Vec2> us = {{0.0f, 0.0f}, {0.5f, 0.5f}, {0.0f, 0x1.fffffep-1f}, {0x1.fffffep-1f, 0.0f}, {0x1p-149f, 0.0f}};
+  Pcg32 rng(41, 7);
+  for (int i = 0; i < 100000; ++i) us.push_back({rng.nextFloat(), rng.nextFloat()});
+  for (const Vec2& u : us) {
+    const Vec3 a = sampleUniformTriangle(u), b = branch(u);
+    ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << u.x << ", " << u.y;
+  }
+}
+
+}  // namespace
+}  // namespace penumbra

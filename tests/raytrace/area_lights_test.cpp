@@ -137,8 +137,8 @@ TEST(AreaLights, SceneWithoutEmittersHasNoLights) {
   EXPECT_FALSE(lights.sample(Vec3(0, 2, 0), 0.5f, Vec2(0.5f), s));
 }
 
-/// AreaLights::sample takes its own branch-free path for triangles; it must
-/// give what the sampling shared with the GPU renderer gives, bit for bit.
+/// AreaLights::sample must give what the sampling shared with the GPU
+/// renderer gives, bit for bit.
 TEST(AreaLights, SamplesAreTheSharedSamplersBits) {
   Scene scene;
   addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f, 4.0f, 3.0f)));
