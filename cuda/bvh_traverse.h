@@ -347,7 +347,7 @@ PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangl
       }
     } else {
       while (node < 0) {
-        testLeaf(node);
+        if (testLeaf(node)) return true;
         node = pop();
       }
     }
