@@ -90,27 +90,16 @@ for scene in cornell-box whitted cornell-glass; do
         -o "$work/$name-$device.pfm" --stats "$work/$name-$device.json" > "$work/$name-$device.log" 2>&1 ||
         { echo "$name --device $device failed: $(tail -3 "$work/$name-$device.log")" | log gpu_validate.txt; failures=$((failures + 1)); }
     done
-    python3 - "$work/$name" "$name" <<'PY' 2>&1 | log gpu_validate.txt || failures=$((failures + 1))
+    python3 - "$work/$name" "$name" "$root/tools" <<'PY' 2>&1 | log gpu_validate.txt || failures=$((failures + 1))
 import json, sys
 import numpy as np
 base, name = sys.argv[1], sys.argv[2]
-def pfm(path):
-    with open(path, 'rb') as f:
-        assert f.readline().strip() == b'PF'
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        data = np.frombuffer(f.read(), dtype='<f4' if scale < 0 else '>f4')
-    return data.reshape(h, w, 3)
-cpu, gpu = pfm(base + '-cpu.pfm'), pfm(base + '-cuda.pfm')
+sys.path.insert(0, sys.argv[3])
+from stats_json import flatten, read_pfm
+cpu, gpu = read_pfm(base + '-cpu.pfm'), read_pfm(base + '-cuda.pfm')
 mse = float(np.mean((np.clip(cpu, 0, 1) - np.clip(gpu, 0, 1)) ** 2))
 psnr = float('inf') if mse == 0 else 10 * np.log10(1 / mse)
-def flat(tree, prefix=''):
-    out = {}
-    for k, v in tree.items():
-        if isinstance(v, dict): out.update(flat(v, prefix + k + '.'))
-        else: out[prefix + k] = v
-    return out
-sc, sg = flat(json.load(open(base + '-cpu.json'))), flat(json.load(open(base + '-cuda.json')))
+sc, sg = flatten(json.load(open(base + '-cpu.json'))), flatten(json.load(open(base + '-cuda.json')))
 rate = sg.get('rays.mrays_per_second', float('nan'))
 print(f"{name:<26} {sc['render.seconds']:10.3f} {sg['render.seconds']:10.3f} "
       f"{sc['render.seconds'] / sg['render.seconds']:10.1f} {psnr:9.1f} {rate:12.1f}")
@@ -133,25 +122,21 @@ for device in cpu cuda; do
       { echo "radiosity $tag failed: $(tail -3 "$work/$tag.log")" | log gpu_validate.txt; failures=$((failures + 1)); }
   done
 done
-python3 - "$work" <<'PY' 2>&1 | log gpu_validate.txt
+python3 - "$work" "$root/tools" <<'PY' 2>&1 | log gpu_validate.txt
 import csv, json, math, sys
 work = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from stats_json import flatten
 def radiosity(tag):
     with open(f"{work}/{tag}.csv") as f:
         rows = list(csv.DictReader(f))
     keys = [k for k in rows[0] if k.startswith('b_')]
     return [[float(r[k]) for k in keys] for r in rows]
-def flat(tree, prefix=''):
-    out = {}
-    for k, v in tree.items():
-        if isinstance(v, dict): out.update(flat(v, prefix + k + '.'))
-        else: out[prefix + k] = v
-    return out
 ref = radiosity('cpu-float')
 print(f"{'run':<12} {'rel. L2 vs cpu':>15} {'ms/iteration':>13} {'GB/s':>8} {'exchange':>10}")
 for tag in ('cpu-float', 'cuda-float', 'cuda-half', 'cuda-bf16'):
     try:
-        b = radiosity(tag); s = flat(json.load(open(f"{work}/{tag}.json")))
+        b = radiosity(tag); s = flatten(json.load(open(f"{work}/{tag}.json")))
     except Exception as e:
         print(f"{tag:<12} missing ({e})"); continue
     num = sum((x - y) ** 2 for r, q in zip(b, ref) for x, y in zip(r, q))
@@ -160,5 +145,19 @@ for tag in ('cpu-float', 'cuda-float', 'cuda-half', 'cuda-bf16'):
           f"{s.get('gpu.matrix_bytes_per_second', float('nan')) / 1e9:8.1f} {str(s.get('gpu.exchange', '-')):>10}")
 PY
 rm -rf "$work"
+
+# Where the traversal kernels' time goes on the 1M mesh (issue 6's shadow-ray
+# aim): Nsight Compute, where the machine has it and lets us read counters.
+ncu_bin=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
+{ echo; echo "Nsight Compute, persistent traversal kernels on sphere-1M (primary, shadow, diffuse): ${ncu_bin:-not on this machine}"; } |
+  log gpu_validate.txt
+if [[ -n "$ncu_bin" ]]; then
+  ours timeout 300 "$ncu_bin" --section SpeedOfLight --section Occupancy --section WarpStateStats \
+    --section MemoryWorkloadAnalysis --section SchedulerStats --section LaunchStats -k regex:persistentTrace \
+    "$bin/gpu_validate" --profile > "${out:-/tmp}/ncu.txt" 2>&1
+  echo "ncu exit status: $? (full report in ncu.txt)" | log gpu_validate.txt
+  grep -E "profile |Duration|Memory Throughput|Compute \(SM\) Throughput|L1/TEX Hit|L2 Hit|Achieved Occupancy|Issued Warp|No Eligible|Registers Per|ERR_|==ERROR==|==WARNING==" \
+    "${out:-/tmp}/ncu.txt" | head -80 | log gpu_validate.txt
+fi
 echo "failures: $failures ($((SECONDS - start)) s in all)" | log gpu_validate.txt
 [[ $failures -eq 0 ]]

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -271,6 +272,32 @@ void jacobiSize(std::size_t n, double copyGbs) {
   std::printf("  (n=%zu took %.1f s)\n", n, seconds(start));
 }
 
+/// One launch per ray kind on the 1M mesh and nothing else, for a profiler
+/// (tools/gpu_validate.sh runs Nsight Compute on it where the machine has it).
+int profileRun() {
+  if (deviceCount() == 0) return 2;
+  const Scene scene = makeBumpySphereScene(1000000);
+  const TriangleSoup soup = flattenScene(scene);
+  const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices);
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  if (!bvh || !embree) return 1;
+  const std::vector<Ray> primary = primaryRays(scene.camera, 1920, 1080);
+  const EmbreeRun reference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
+  const std::pair<const char*, std::vector<Ray>> sets[] = {
+      {"primary", primary},
+      {"shadow", shadowRays(soup, primary, reference.hits, scene.bounds(), 2)},
+      {"diffuse", diffuseRays(soup, primary, reference.hits, 3)}};
+  TraceBenchOptions once;
+  once.warmup = 0;
+  once.repeats = 1;
+  for (const auto& [kind, rays] : sets) {
+    const Result<TraceTiming> t =
+        timeTrace(bvh.value(), rays, std::string(kind) == "shadow" ? TraceQuery::Any : TraceQuery::Closest, once);
+    std::printf("profile %s: %zu rays, %.1f Mr/s\n", kind, rays.size(), t ? t->mraysPerSecond() : 0.0);
+  }
+  return 0;
+}
+
 int run() {
   const auto start = std::chrono::steady_clock::now();
   if (deviceCount() == 0) {
@@ -310,4 +337,7 @@ int run() {
 }  // namespace
 }  // namespace penumbra::cuda
 
-int main() { return penumbra::cuda::run(); }
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--profile") return penumbra::cuda::profileRun();
+  return penumbra::cuda::run();
+}
