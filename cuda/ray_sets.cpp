@@ -1,5 +1,6 @@
 #include "cuda/ray_sets.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/rng.h"
@@ -57,6 +58,23 @@ std::vector<Ray> primaryRays(const Camera& camera, int width, int height) {
   rays.reserve(std::size_t(width) * std::size_t(height));
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) rays.push_back(frame.generate(float(x) + 0.5f, float(y) + 0.5f));
+  return rays;
+}
+
+std::vector<Ray> tiledPrimaryRays(const Camera& camera, int width, int height, int tileWidth, int tileHeight) {
+  Camera c = camera;
+  c.width = width;
+  c.height = height;
+  const CameraFrame frame(c);
+  std::vector<Ray> rays;
+  rays.reserve(std::size_t(std::max(0, width)) * std::size_t(std::max(0, height)));
+  tileWidth = std::max(1, tileWidth);
+  tileHeight = std::max(1, tileHeight);
+  for (int ty = 0; ty < height; ty += tileHeight)
+    for (int tx = 0; tx < width; tx += tileWidth)
+      for (int y = ty; y < std::min(height, ty + tileHeight); ++y)
+        for (int x = tx; x < std::min(width, tx + tileWidth); ++x)
+          rays.push_back(frame.generate(float(x) + 0.5f, float(y) + 0.5f));
   return rays;
 }
 

@@ -19,8 +19,14 @@ struct ReferenceHit {
   std::uint32_t triangle;
 };
 
-/// One pinhole ray per pixel of a width x height image from `camera`.
+/// One pinhole ray per pixel of a width x height image from `camera`, in scanline order.
 std::vector<Ray> primaryRays(const Camera& camera, int width, int height);
+
+/// The same rays in tiles of tileWidth x tileHeight pixels (tiles in scanline
+/// order, pixels within a tile too; edge tiles clipped): 8 x 4 gives each warp
+/// of 32 lanes a square-ish patch of the image instead of a 32-pixel strip,
+/// as a GPU renderer launching 2D thread blocks does.
+std::vector<Ray> tiledPrimaryRays(const Camera& camera, int width, int height, int tileWidth = 8, int tileHeight = 4);
 
 /// From each hit of `rays` (offset off the surface), towards a random point
 /// of `target`; tMax stops just short of it. Missed rays give no shadow ray.

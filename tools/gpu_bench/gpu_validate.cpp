@@ -191,6 +191,25 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
            TraceQuery::Any, false);
 }
 
+/// The same rays in 8 x 4 pixel tiles instead of scanlines (cuda/ray_sets.h),
+/// default BVH: what ray order alone is worth to the kernels.
+void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree, int width,
+                 int height) {
+  const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices);
+  if (!bvh) { std::printf("error: %s\n", bvh.error().message.c_str()); allPassed = false; return; }
+  const std::vector<Ray> primary = tiledPrimaryRays(scene.camera, width, height);
+  const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
+  const std::vector<Ray> sets[3] = {primary, shadowRays(soup, primary, reference.hits, scene.bounds(), 2),
+                                    diffuseRays(soup, primary, reference.hits, 3)};
+  double mrays[3] = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    const Result<TraceTiming> t = timeTrace(bvh.value(), sets[k], k == 1 ? TraceQuery::Any : TraceQuery::Closest);
+    if (t) mrays[k] = t->mraysPerSecond();
+  }
+  row("%-12s rays in 8x4 pixel tiles, default BVH | primary %7.1f shadow %7.1f diffuse %7.1f Mr/s", name, mrays[0],
+      mrays[1], mrays[2]);
+}
+
 /// The builder's two knobs against the three ray kinds on one scene: which
 /// leaf size and traversal cost the kernels like (answers are not compared
 /// here; any valid BVH gives the same hits).
@@ -220,6 +239,7 @@ void bvhVariants(const char* name, const Scene& scene, int width, int height) {
         name, leaf, double(cost), bvh->stats.nodes, bvh->stats.bytesPerTriangle(), bvh->stats.sahCost, mrays[0],
         mrays[1], mrays[2]);
   }
+  rayOrderRow(name, scene, soup, *embree.value(), width, height);
 }
 
 /// Every precision on one random system: a full solve against the double
