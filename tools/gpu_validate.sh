@@ -152,7 +152,7 @@ ncu_bin=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-comput
 { echo; echo "Nsight Compute, persistent traversal kernels on sphere-1M (primary, shadow, diffuse): ${ncu_bin:-not on this machine}"; } |
   log gpu_validate.txt
 if [[ -n "$ncu_bin" ]]; then
-  ours timeout 300 "$ncu_bin" --section SpeedOfLight --section Occupancy --section WarpStateStats \
+  ours timeout 300 "$ncu_bin" --clock-control none --section SpeedOfLight --section Occupancy --section WarpStateStats \
     --section MemoryWorkloadAnalysis --section SchedulerStats --section LaunchStats -k regex:persistentTrace \
     "$bin/gpu_validate" --profile > "${out:-/tmp}/ncu.txt" 2>&1
   echo "ncu exit status: $? (full report in ncu.txt)" | log gpu_validate.txt
