@@ -51,8 +51,13 @@ __global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode
   if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
 }
 
-template <bool AnyHit, bool Speculative = AnyHit>
-__global__ void __launch_bounds__(kThreadsPerBlock) persistentTraceKernel(const GpuBvhNode* nodes,
+/// With MinBlocksPerSm > 1, ptxas caps the registers so that that many blocks
+/// fit on one multiprocessor (10: at most 48 registers, 62.5% occupancy, against
+/// 56-64 registers and 50% uncapped; 12 would spill 120 bytes): more warps to
+/// hide the dependent node loads' latency, paid for in 20-76 bytes of spills
+/// (TraceScheduling::PersistentHighOccupancy).
+template <bool AnyHit, bool Speculative = AnyHit, int MinBlocksPerSm = 1>
+__global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(const GpuBvhNode* nodes,
                                                                          const GpuTriangle* triangles,
                                                                          const Ray* rays, int count, GpuHit* hits,
                                                                          std::uint8_t* occluded, int* nextRay) {

@@ -20,6 +20,10 @@ using kernels::kWarpSize;
 using kernels::persistentTraceKernel;
 using kernels::traceKernel;
 
+constexpr int kHighOccupancyBlocks = 10;  // 10 x 128 threads: 62.5% of an H100 multiprocessor, at most 48 registers
+constexpr auto kHighOccupancyClosest = persistentTraceKernel<false, false, kHighOccupancyBlocks>;
+constexpr auto kHighOccupancyAny = persistentTraceKernel<true, true, kHighOccupancyBlocks>;
+
 /// What one launch needs resident on the device.
 struct DeviceBatch {
   DeviceBuffer<GpuBvhNode> nodes;
@@ -29,6 +33,7 @@ struct DeviceBatch {
   DeviceBuffer<std::uint8_t> occluded;
   DeviceBuffer<int> counter;
   int persistentBlocks = 0;
+  int highOccupancyBlocks = 0;  // for the kernels capped at kHighOccupancyBlocks per multiprocessor
 
   Status prepare(const GpuBvh& bvh, const std::vector<Ray>& hostRays, TraceQuery query) {
     if (Status s = nodes.upload(bvh.nodes); !s) return s;
@@ -48,6 +53,11 @@ struct DeviceBatch {
     else
       CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>, kThreadsPerBlock, 0));
     persistentBlocks = std::max(1, sms * perSm);
+    if (query == TraceQuery::Closest)
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, kHighOccupancyClosest, kThreadsPerBlock, 0));
+    else
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, kHighOccupancyAny, kThreadsPerBlock, 0));
+    highOccupancyBlocks = std::max(1, sms * perSm);
     return {};
   }
 
@@ -68,6 +78,19 @@ struct DeviceBatch {
     }
     CUDA_CHECK(cudaMemsetAsync(counter.data(), 0, sizeof(int)));
     const int blocks = std::min(persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
+    if (scheduling == TraceScheduling::PersistentHighOccupancy) {
+      const int capped = std::min(highOccupancyBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
+      if (query == TraceQuery::Closest) {
+        kHighOccupancyClosest<<<capped, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count,
+                                                            hits.data(), nullptr, counter.data());
+        CUDA_CHECK_LAUNCH(kHighOccupancyClosest);
+      } else {
+        kHighOccupancyAny<<<capped, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, nullptr,
+                                                        occluded.data(), counter.data());
+        CUDA_CHECK_LAUNCH(kHighOccupancyAny);
+      }
+      return {};
+    }
     if (query == TraceQuery::Closest && scheduling == TraceScheduling::PersistentWithContraction) {
       return launchContractedPersistentClosest(nodes.data(), triangles.data(), rays.data(), count, hits.data(),
                                                counter.data(), blocks);

@@ -22,14 +22,17 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 /// rays at a time from a global atomic counter until the batch is done.
 /// Any-hit queries traverse speculatively (cuda/bvh_traverse.h). Two variants
 /// of the persistent kernels exist for measuring: PersistentWithoutSpeculation
-/// (any-hit without it) and PersistentWithContraction (both queries built with
+/// (any-hit without it), PersistentWithContraction (both queries built with
 /// FMA contraction, which the others are not: their answers then may name the
-/// other of two triangles at one distance than the host's traversal does).
+/// other of two triangles at one distance than the host's traversal does) and
+/// PersistentHighOccupancy (registers capped for 62.5% occupancy instead of
+/// 50%; same answers).
 enum class TraceScheduling : std::uint8_t {
   OneRayPerThread,
   PersistentThreads,
   PersistentWithoutSpeculation,
   PersistentWithContraction,
+  PersistentHighOccupancy,
 };
 
 /// The closest hit of every ray, in TriangleSoup numbering (GpuHit::triangle).

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -105,6 +106,32 @@ void contractionRow(const char* sceneName, const char* kind, const GpuBvh& bvh, 
       c.mismatches == 0 ? "ok" : "(contraction changes answers)");
 }
 
+/// The persistent kernels with registers capped for more resident warps
+/// (TraceScheduling::PersistentHighOccupancy): their speed, and answers that
+/// must equal the uncapped kernels' bit for bit (spills change no arithmetic).
+void occupancyRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const std::vector<Ray>& rays,
+                  TraceQuery query, const std::vector<GpuHit>& plainHits, const std::vector<std::uint8_t>& plainOccluded,
+                  double uncappedMrays) {
+  bool same = false;
+  if (query == TraceQuery::Closest) {
+    const Result<std::vector<GpuHit>> capped = traceClosest(bvh, rays, TraceScheduling::PersistentHighOccupancy);
+    same = capped && capped->size() == plainHits.size() &&
+           std::equal(plainHits.begin(), plainHits.end(), capped->begin(), [](const GpuHit& a, const GpuHit& b) {
+             return std::memcmp(&a, &b, sizeof(GpuHit)) == 0;
+           });
+  } else {
+    const Result<std::vector<std::uint8_t>> capped = traceAny(bvh, rays, TraceScheduling::PersistentHighOccupancy);
+    same = capped && capped.value() == plainOccluded;
+  }
+  allPassed = allPassed && same;
+  TraceBenchOptions options;
+  options.scheduling = TraceScheduling::PersistentHighOccupancy;
+  const Result<TraceTiming> t = timeTrace(bvh, rays, query, options);
+  const double mrays = t ? t->mraysPerSecond() : 0.0;
+  row("%-12s %-14s registers capped for 62.5%% occupancy %9.1f Mr/s (%.2fx); answers %s", sceneName, kind, mrays,
+      uncappedMrays > 0.0 ? mrays / uncappedMrays : 0.0, same ? "identical, ok" : "DIFFER (FAIL)");
+}
+
 void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const EmbreeScene& embree,
               const TriangleSoup& soup, const std::vector<Ray>& rays, TraceQuery query, bool timeIt) {
   const EmbreeRun reference = traceEmbree(embree, soup, rays, query);
@@ -159,6 +186,7 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
   if (plain > 0.0)
     row("%-12s %-14s persistent without speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, plain,
         persistent / plain);
+  if (timeIt) occupancyRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
   if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
 }
 
