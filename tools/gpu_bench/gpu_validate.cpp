@@ -19,6 +19,7 @@
 #include <tbb/parallel_for.h>
 
 #include "cuda/bvh_build.h"
+#include "cuda/bvh_wide.h"
 #include "cuda/device.h"
 #include "cuda/hit_compare.h"
 #include "cuda/jacobi.h"
@@ -26,6 +27,7 @@
 #include "cuda/ray_sets.h"
 #include "cuda/test_scenes.h"
 #include "cuda/traverse.h"
+#include "cuda/traverse_wide.h"
 #include "bench_table.h"
 #include "device_baselines.h"
 #include "radiosity_bench.h"
@@ -190,6 +192,49 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
   if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
 }
 
+/// The 8-wide compressed layout (cuda/bvh_wide.h), collapsed from `binary`,
+/// with and without merged leaves: speed against the 2-wide kernels on the
+/// same rays, and answers that must equal theirs (the same triangle or an
+/// exact tie; any-hit identical).
+void wideLayoutRows(const char* name, const GpuBvh& binary,
+                    const std::vector<std::pair<const char*, const std::vector<Ray>*>>& sets) {
+  for (int merge : {0, 4}) {
+    WideBvhOptions options;
+    options.mergeLeavesUpTo = merge;
+    const Result<GpuWideBvh> wide = buildGpuWideBvh(binary, options);
+    if (!wide) { std::printf("error: %s\n", wide.error().message.c_str()); allPassed = false; return; }
+    std::string line;
+    bool ok = true;
+    for (const auto& [kind, rays] : sets) {
+      const TraceQuery query = std::string(kind) == "shadow" ? TraceQuery::Any : TraceQuery::Closest;
+      HitComparison c;
+      if (query == TraceQuery::Closest) {
+        const Result<std::vector<GpuHit>> two = traceClosest(binary, *rays), eight = traceClosestWide(wide.value(), *rays);
+        if (!two || !eight) { std::printf("error: wide layout trace failed\n"); allPassed = false; return; }
+        std::vector<ReferenceHit> asReference(two->size());
+        for (std::size_t i = 0; i < two->size(); ++i) asReference[i] = {two.value()[i].t, two.value()[i].triangle};
+        c = compareClosestHits(asReference, eight.value());
+      } else {
+        const Result<std::vector<std::uint8_t>> two = traceAny(binary, *rays), eight = traceAnyWide(wide.value(), *rays);
+        if (!two || !eight) { std::printf("error: wide layout trace failed\n"); allPassed = false; return; }
+        c = compareOcclusion(two.value(), eight.value());
+      }
+      ok = ok && c.mismatches == 0;
+      const Result<TraceTiming> t8 = timeTraceWide(wide.value(), *rays, query);
+      const Result<TraceTiming> t2 = timeTrace(binary, *rays, query);
+      const double m8 = t8 ? t8->mraysPerSecond() : 0.0, m2 = t2 ? t2->mraysPerSecond() : 0.0;
+      char part[160];
+      std::snprintf(part, sizeof(part), " %s %.1f Mr/s (%.2fx 2-wide, %zu mism)", kind, m8, m2 > 0 ? m8 / m2 : 0.0,
+                    c.mismatches);
+      line += part;
+    }
+    allPassed = allPassed && ok;
+    row("%-12s 8-wide, merge <= %d: %zu nodes, %.1f children/node, %.1f bytes/tri, build +%.0f ms |%s %s", name, merge,
+        wide->stats.nodes, wide->stats.averageChildren(), wide->bytesPerTriangle(), wide->stats.buildSeconds * 1e3,
+        line.c_str(), ok ? "ok" : "FAIL");
+  }
+}
+
 void traversalScene(const char* name, const Scene& scene, int width, int height) {
   const TriangleSoup soup = flattenScene(scene);
   const Result<GpuBvh> built = buildGpuBvh(soup.vertices);
@@ -205,11 +250,12 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
 
   const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
   const EmbreeRun primaryReference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
+  const std::vector<Ray> shadow = shadowRays(soup, primary, primaryReference.hits, scene.bounds(), 2);
+  const std::vector<Ray> diffuse = diffuseRays(soup, primary, primaryReference.hits, 3);
   traceRow(name, "primary", bvh, *embree.value(), soup, primary, TraceQuery::Closest, true);
-  traceRow(name, "shadow", bvh, *embree.value(), soup,
-           shadowRays(soup, primary, primaryReference.hits, scene.bounds(), 2), TraceQuery::Any, true);
-  traceRow(name, "diffuse", bvh, *embree.value(), soup, diffuseRays(soup, primary, primaryReference.hits, 3),
-           TraceQuery::Closest, true);
+  traceRow(name, "shadow", bvh, *embree.value(), soup, shadow, TraceQuery::Any, true);
+  traceRow(name, "diffuse", bvh, *embree.value(), soup, diffuse, TraceQuery::Closest, true);
+  wideLayoutRows(name, bvh, {{"primary", &primary}, {"shadow", &shadow}, {"diffuse", &diffuse}});
   const std::pair<HardRayKind, const char*> hard[] = {{HardRayKind::StartOnSurface, "start-surface"},
                                                       {HardRayKind::Grazing, "grazing"},
                                                       {HardRayKind::AtEdgeOrVertex, "edge/vertex"}};
