@@ -17,10 +17,12 @@ struct Box {
   Vec3 hi = Vec3(-kInfinity);
   void extend(const Vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
   void extend(const Box& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
-  float area() const {
-    if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) return 0.0f;
-    const Vec3 d = hi - lo;
-    return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
+  /// In double: a float area overflows past extents of about 1e19, and the
+  /// SAH would then see every split as equally bad.
+  double area() const {
+    if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) return 0.0;
+    const DVec3 d = DVec3(hi) - DVec3(lo);
+    return 2.0 * (d.x * d.y + d.y * d.z + d.z * d.x);
   }
 };
 
@@ -39,6 +41,14 @@ struct BuildNode {
 };
 
 float asFloat(std::int32_t i) { return std::bit_cast<float>(i); }
+
+/// The bin of a centroid coordinate, in double: (c - lo) and bins / extent
+/// overflow or underflow in float at the ends of its range (coordinates near
+/// 3e38, extents near 1e-38), and a NaN index would leave the bin array.
+int binOf(float c, double lo, double scale, int bins) {
+  const double x = (double(c) - lo) * scale;
+  return x >= 1.0 ? int(std::min(x, double(bins - 1))) : 0;  // NaN: bin 0
+}
 
 class Builder {
  public:
@@ -90,20 +100,20 @@ class Builder {
     for (int i = first; i < first + count; ++i) centroids.extend(refs_[std::size_t(i)].centroid);
 
     const int bins = std::max(2, options_.bins);
-    float bestCost = std::numeric_limits<float>::infinity();
+    double bestCost = std::numeric_limits<double>::infinity();
     int bestAxis = -1, bestBin = 0;
     std::vector<Box> binBox(static_cast<std::size_t>(bins));
     std::vector<int> binCount(static_cast<std::size_t>(bins));
-    std::vector<float> rightArea(static_cast<std::size_t>(bins));
+    std::vector<double> rightArea(static_cast<std::size_t>(bins));
     for (int axis = 0; axis < 3; ++axis) {
-      const float lo = centroids.lo[axis], extent = centroids.hi[axis] - lo;
-      if (!(extent > 0.0f)) continue;
-      const float scale = float(bins) / extent;
+      const double lo = centroids.lo[axis], extent = double(centroids.hi[axis]) - lo;
+      if (!(extent > 0.0)) continue;
+      const double scale = double(bins) / extent;
       std::fill(binBox.begin(), binBox.end(), Box{});
       std::fill(binCount.begin(), binCount.end(), 0);
       for (int i = first; i < first + count; ++i) {
         const PrimRef& r = refs_[std::size_t(i)];
-        const int b = std::min(bins - 1, int((r.centroid[axis] - lo) * scale));
+        const int b = binOf(r.centroid[axis], lo, scale, bins);
         binBox[std::size_t(b)].extend(r.box);
         ++binCount[std::size_t(b)];
       }
@@ -117,7 +127,7 @@ class Builder {
       for (int b = 1; b < bins; ++b) {  // split between bin b - 1 and bin b
         leftBox.extend(binBox[std::size_t(b - 1)]);
         leftCount += binCount[std::size_t(b - 1)];
-        const float cost = leftBox.area() * float(leftCount) + rightArea[std::size_t(b)] * float(count - leftCount);
+        const double cost = leftBox.area() * leftCount + rightArea[std::size_t(b)] * (count - leftCount);
         if (leftCount > 0 && leftCount < count && cost < bestCost) {
           bestCost = cost;
           bestAxis = axis;
@@ -126,9 +136,9 @@ class Builder {
       }
     }
 
-    const float nodeArea = node.box.area();
-    const float leafCost = float(count);
-    const float splitCost = options_.traversalCost + (nodeArea > 0.0f ? bestCost / nodeArea : 0.0f);
+    const double nodeArea = node.box.area();
+    const double leafCost = count;
+    const double splitCost = options_.traversalCost + (nodeArea > 0.0 ? bestCost / nodeArea : 0.0);
     if (bestAxis < 0) {
       // All centroids coincide: no plane separates them; split the list in half if it is too long.
       if (count <= options_.maxLeafTriangles) return false;
@@ -137,12 +147,11 @@ class Builder {
     }
     if (count <= options_.maxLeafTriangles && leafCost <= splitCost) return false;
 
-    const float lo = centroids.lo[bestAxis];
-    const float scale = float(bins) / (centroids.hi[bestAxis] - lo);
+    const double lo = centroids.lo[bestAxis];
+    const double scale = double(bins) / (double(centroids.hi[bestAxis]) - lo);
     auto begin = refs_.begin() + first;
-    auto it = std::partition(begin, begin + count, [&](const PrimRef& r) {
-      return std::min(bins - 1, int((r.centroid[bestAxis] - lo) * scale)) < bestBin;
-    });
+    auto it = std::partition(begin, begin + count,
+                             [&](const PrimRef& r) { return binOf(r.centroid[bestAxis], lo, scale, bins) < bestBin; });
     mid = int(it - refs_.begin());
     return true;
   }
@@ -221,7 +230,7 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
   for (std::size_t t = 0; t < triangleCount; ++t) {
     PrimRef& r = refs[t];
     for (int k = 0; k < 3; ++k) r.box.extend(vertices[3 * t + std::size_t(k)]);
-    r.centroid = 0.5f * (r.box.lo + r.box.hi);
+    r.centroid = 0.5f * r.box.lo + 0.5f * r.box.hi;  // lo + hi overflows near 3e38
     r.triangle = std::uint32_t(t);
   }
 
@@ -264,14 +273,14 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
   for (const BuildNode& n : tree)
     if (n.leaf() && n.count > 0) bvh.triangles[std::size_t(n.first + n.count - 1)].v1.w = std::bit_cast<float>(1u);
 
-  const float rootArea = tree[0].box.area();
+  const double rootArea = tree[0].box.area();
   double sah = 0.0;
   std::size_t leaves = 0;
   auto link = [&](int child) -> std::int32_t {
     const BuildNode& c = tree[std::size_t(child)];
     if (c.leaf()) {
       ++leaves;
-      if (rootArea > 0.0f) sah += double(c.box.area()) / rootArea * c.count;
+      if (rootArea > 0.0) sah += c.box.area() / rootArea * c.count;
       return ~std::int32_t(c.first);
     }
     return gpuIndex[std::size_t(child)];
@@ -289,7 +298,7 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
     bvh.nodes.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) {
       const BuildNode& n = tree[std::size_t(order[k])];
-      if (rootArea > 0.0f) sah += options.traversalCost * double(n.box.area()) / rootArea;
+      if (rootArea > 0.0) sah += options.traversalCost * n.box.area() / rootArea;
       setChild(bvh.nodes[k], 0, tree[std::size_t(n.left)], link(n.left));
       setChild(bvh.nodes[k], 1, tree[std::size_t(n.right)], link(n.right));
     }

@@ -51,11 +51,10 @@ TEST(GpuBvh, EmptyInputBuildsARootThatEveryRayMisses) {
   EXPECT_EQ(traceAnyOnHost(bvh, {Ray{Vec3(0.0f), 0.0f, Vec3(0, 0, 1)}})[0], 0);
 }
 
-TEST(GpuBvh, EveryTriangleSitsInExactlyOneLeafInsideItsParentsBox) {
-  const Scene scene = makeTriangleSoupScene(5000, 3);
-  const TriangleSoup soup = flattenScene(scene);
-  const GpuBvh bvh = build(soup.vertices);
-  EXPECT_EQ(bvh.stats.triangles, 5000u);
+/// Every triangle in exactly one leaf, inside the box its parent gives that
+/// leaf, with the leaf-end flag on the leaf's last triangle.
+void expectSoundTree(const GpuBvh& bvh, std::size_t triangles) {
+  EXPECT_EQ(bvh.stats.triangles, triangles);
   EXPECT_EQ(bvh.stats.nodes + 1, bvh.stats.leaves);  // a full binary tree
   EXPECT_LE(bvh.stats.maxDepth, kMaxBvhDepth);
   std::vector<int> seen(bvh.triangles.size(), 0);
@@ -82,8 +81,62 @@ TEST(GpuBvh, EveryTriangleSitsInExactlyOneLeafInsideItsParentsBox) {
     }
   }
   for (int s : seen) ASSERT_EQ(s, 1);
+}
+
+TEST(GpuBvh, EveryTriangleSitsInExactlyOneLeafInsideItsParentsBox) {
+  const Scene scene = makeTriangleSoupScene(5000, 3);
+  const TriangleSoup soup = flattenScene(scene);
+  const GpuBvh bvh = build(soup.vertices);
+  expectSoundTree(bvh, 5000);
   // Device bytes: 48 per triangle plus 64 per node.
   EXPECT_EQ(bvh.stats.deviceBytes(), bvh.nodes.size() * 64 + bvh.triangles.size() * 48);
+}
+
+/// A row of `count` unit-ish triangles along x at spacing `step`, scaled by `scale`:
+/// triangle k spans x in [k, k + 0.5] * step * scale, facing +z.
+std::vector<Vec3> rowOfTriangles(int count, float step, float scale) {
+  std::vector<Vec3> v;
+  for (int k = 0; k < count; ++k) {
+    const float x0 = float(k) * step * scale, x1 = x0 + 0.5f * step * scale;
+    v.insert(v.end(), {Vec3(x0, 0.0f, 0.0f), Vec3(x1, 0.0f, 0.0f), Vec3(x0, 0.5f * step * scale, 0.0f)});
+  }
+  return v;
+}
+
+// At the ends of float's range the centroid sum, the binning's (c - lo) * bins
+// / extent and the SAH's areas overflow or underflow; each once turned a bin
+// index into NaN (a crash) or every split into a tie (a list, not a tree).
+// (No ray is traced there: the triangle test's products of coordinates
+// themselves overflow or underflow at these scales, in any float tracer.)
+TEST(GpuBvh, CoordinatesNearFloatMaxBuildATree) {
+  // Triangles 1e37 apart, ending near 3e38: lo + hi of a box overflows float.
+  const GpuBvh bvh = build(rowOfTriangles(30, 1e37f, 1.0f));
+  expectSoundTree(bvh, 30);
+  EXPECT_LE(bvh.stats.maxDepth, 6);  // split by the SAH, not halved as a list
+}
+
+TEST(GpuBvh, CentroidExtentsNearFloatMinBuildATree) {
+  // Triangles 1e-37 apart: bins / extent is past float's range.
+  const GpuBvh bvh = build(rowOfTriangles(40, 1e-37f, 1.0f));
+  expectSoundTree(bvh, 40);
+  EXPECT_LE(bvh.stats.maxDepth, 6);
+}
+
+TEST(GpuBvh, TreeShapeDoesNotDependOnTheSceneScale) {
+  // The same 2000 triangles at scale 1 and 1e25 (areas near 1e50 in float are
+  // inf): the SAH must make the same splits, so the same tree.
+  Pcg32 rng(5, 1);
+  std::vector<Vec3> unit;
+  for (int t = 0; t < 2000; ++t) {
+    const Vec3 c(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+    for (int k = 0; k < 3; ++k) unit.push_back(c + 0.01f * Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()));
+  }
+  std::vector<Vec3> huge = unit;
+  for (Vec3& p : huge) p *= 1.0e25f;  // a power of ten, not of two: rounding may move a centroid across a bin edge
+  const GpuBvh a = build(unit), b = build(huge);
+  EXPECT_NEAR(double(b.stats.nodes), double(a.stats.nodes), 0.02 * double(a.stats.nodes));
+  EXPECT_LE(b.stats.maxDepth, a.stats.maxDepth + 2);
+  EXPECT_NEAR(b.stats.sahCost, a.stats.sahCost, 0.02 * a.stats.sahCost);
 }
 
 TEST(GpuBvh, RaysThroughASharedEdgeOrVertexAlwaysHit) {
