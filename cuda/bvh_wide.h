@@ -35,7 +35,8 @@ inline constexpr std::uint8_t kWideEmptySlot = 0xFF;
 ///   bytes 20..23  triangleBase (uint32): the first triangle of the first leaf child; leaf children's
 ///                 triangles are stored consecutively in slot order, each leaf ending at a triangle
 ///                 whose last-of-leaf flag is set (GpuTriangle)
-///   bytes 24..31  meta[8]: kWideEmptySlot for an unused slot; an inner child's index - childBase;
+///   bytes 24..31  meta[8]: kWideEmptySlot for an unused slot (used slots come first, so the
+///                 traversal stops at the first unused one); an inner child's index - childBase;
 ///                 a leaf child's first triangle - triangleBase
 ///   bytes 32..79  planes[6][8] (uint8): lo.x, hi.x, lo.y, hi.y, lo.z, hi.z of slots 0..7
 /// A plane decodes as origin + scale * q (decodeWidePlane): scale is a power

@@ -161,16 +161,21 @@ PN_HOST_DEVICE inline bool traverseWideBvh(const GpuWideNode* nodes, const GpuTr
       const std::int32_t childBase = std::int32_t(n.w[4]), triangleBase = std::int32_t(n.w[5]);
       float key[kWideArity];
       std::int32_t ref[kWideArity];
+#if defined(__CUDA_ARCH__)
+#pragma unroll
+#endif
+      for (int slot = 0; slot < kWideArity; ++slot) key[slot] = kInfinity, ref[slot] = 0;
       int hits = 0;
 #if defined(__CUDA_ARCH__)
 #pragma unroll
 #endif
       for (int slot = 0; slot < kWideArity; ++slot) {
+        // Used slots come first (GpuWideNode): a node of k children tests k boxes, not 8.
         const std::uint32_t meta = detail::wideByte(n, 24 + slot);
+        if (meta == kWideEmptySlot) break;
         const detail::WideChildBox b = detail::decodeWideChild(n, slot);
         float enter = 0.0f;
-        const bool entered = meta != kWideEmptySlot &&
-                             detail::slabTest(r, b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], tFar, enter);
+        const bool entered = detail::slabTest(r, b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2], tFar, enter);
         // Hit children sort before every missed one (+inf), even one entered at +inf.
         constexpr float kLargest = 3.40282347e38f;
         key[slot] = entered ? detail::minf(enter, kLargest) : kInfinity;

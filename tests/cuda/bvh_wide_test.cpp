@@ -185,6 +185,7 @@ void expectSoundLayout(const std::vector<Vec3>& vertices, const GpuWideBvh& wide
         EXPECT_EQ((node.innerMask >> s) & 1, 0);
         continue;
       }
+      EXPECT_EQ(used, s) << "a used slot after an unused one: the traversal stops at the first unused slot";
       ++used;
       Extent exact;
       if ((node.innerMask >> s) & 1) {
