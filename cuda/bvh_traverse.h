@@ -253,6 +253,25 @@ inline constexpr int kTraversalStackSize = 64;
 
 namespace detail {
 
+/// Tests the triangles of one leaf (~leaf is its first; the last carries the
+/// end flag in v1.w), shrinking tFar and writing `hit` at each nearer hit.
+/// True when an any-hit query is answered. Shared by every node layout.
+template <bool AnyHit, bool RejectNearOrigin>
+PN_HOST_DEVICE inline bool testLeaf(const GpuTriangle* triangles, std::int32_t leaf, const PreparedRay& r,
+                                    const Ray& ray, float& tFar, GpuHit& hit) {
+  for (std::int32_t i = ~leaf;; ++i) {
+    const GpuTriangle& tri = triangles[i];
+    const Float4 v0 = load(tri.v0), v1 = load(tri.v1), v2 = load(tri.v2);
+    float t, u, v;
+    if (triangleTest<RejectNearOrigin>(r, ray, v0, v1, v2, tFar, t, u, v)) {
+      tFar = t;
+      hit = {t, std::uint32_t(asInt(v0.w)), u, v};
+      if constexpr (AnyHit) return true;
+    }
+    if (asInt(v1.w) != 0) return false;
+  }
+}
+
 /// Whether any lane of the warp still running this code has `condition`; on
 /// the host, where a "warp" is the one ray, just `condition`.
 PN_HOST_DEVICE inline bool anyLane(bool condition) {
@@ -295,19 +314,8 @@ PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangl
   };
   std::int32_t node = 0;
   std::int32_t postponed = 0;  // a leaf (negative) waiting for the warp; 0: none
-  // Tests one leaf's triangles; true when an any-hit query is answered.
   auto testLeaf = [&](std::int32_t leaf) {
-    for (std::int32_t i = ~leaf;; ++i) {
-      const GpuTriangle& tri = triangles[i];
-      const Float4 v0 = detail::load(tri.v0), v1 = detail::load(tri.v1), v2 = detail::load(tri.v2);
-      float t, u, v;
-      if (detail::triangleTest<RejectNearOrigin>(r, ray, v0, v1, v2, tFar, t, u, v)) {
-        tFar = t;
-        hit = {t, std::uint32_t(detail::asInt(v0.w)), u, v};
-        if constexpr (AnyHit) return true;
-      }
-      if (detail::asInt(v1.w) != 0) return false;
-    }
+    return detail::testLeaf<AnyHit, RejectNearOrigin>(triangles, leaf, r, ray, tFar, hit);
   };
   while (node != kDone) {
     while (node >= 0 && node != kDone) {

@@ -141,17 +141,7 @@ PN_HOST_DEVICE inline bool traverseWideBvh(const GpuWideNode* nodes, const GpuTr
     return top;
   };
   auto testLeaf = [&](std::int32_t leaf) {
-    for (std::int32_t i = ~leaf;; ++i) {
-      const GpuTriangle& tri = triangles[i];
-      const Float4 v0 = detail::load(tri.v0), v1 = detail::load(tri.v1), v2 = detail::load(tri.v2);
-      float t, u, v;
-      if (detail::triangleTest<RejectNearOrigin>(r, ray, v0, v1, v2, tFar, t, u, v)) {
-        tFar = t;
-        hit = {t, std::uint32_t(detail::asInt(v0.w)), u, v};
-        if constexpr (AnyHit) return true;
-      }
-      if (detail::asInt(v1.w) != 0) return false;
-    }
+    return detail::testLeaf<AnyHit, RejectNearOrigin>(triangles, leaf, r, ray, tFar, hit);
   };
   std::int32_t item = 0;
   while (item != kDone) {

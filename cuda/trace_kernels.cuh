@@ -1,9 +1,17 @@
 #pragma once
 // The traversal kernels' thread scheduling, for the .cu files that launch
-// them (traverse.cu, and traverse_contracted.cu, which compiles them again
-// with FMA contraction for measuring). Device code: include from .cu files
-// only. Internal linkage, so that each file's kernels are its own even where
-// they are compiled with other flags.
+// them (traverse.cu and traverse_wide.cu for the two node layouts, and
+// traverse_contracted.cu, which compiles the binary ones again with FMA
+// contraction for measuring). Device code: include from .cu files only.
+// Internal linkage, so that each file's kernels are its own even where they
+// are compiled with other flags.
+//
+// A Layout names its node type and its traversal:
+//   struct Layout {
+//     using Node = ...;
+//     template <bool AnyHit, bool Speculative>
+//     __device__ static bool traverse(const Node*, const GpuTriangle*, const Ray&, GpuHit&);
+//   };
 #include <cstdint>
 
 #include "cuda/bvh_traverse.h"
@@ -13,6 +21,15 @@ namespace {
 
 constexpr int kThreadsPerBlock = 128;
 constexpr int kWarpSize = 32;
+
+/// The 2-wide layout of cuda/bvh_build.h.
+struct BinaryLayout {
+  using Node = GpuBvhNode;
+  template <bool AnyHit, bool Speculative>
+  __device__ static bool traverse(const Node* nodes, const GpuTriangle* triangles, const Ray& ray, GpuHit& hit) {
+    return traverseBvh<AnyHit, false, Speculative>(nodes, triangles, ray, hit);
+  }
+};
 
 /// Ray is 32 bytes at a 32-byte stride from a cudaMalloc base: two 16-byte loads.
 __device__ inline Ray loadRay(const Ray* rays, int i) {
@@ -26,11 +43,11 @@ __device__ inline Ray loadRay(const Ray* rays, int i) {
   return r;
 }
 
-template <bool AnyHit, bool Speculative = AnyHit>
-__device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int i,
-                                GpuHit* hits, std::uint8_t* occluded) {
+template <class Layout, bool AnyHit, bool Speculative = AnyHit>
+__device__ inline void traceOne(const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays,
+                                int i, GpuHit* hits, std::uint8_t* occluded) {
   GpuHit hit;
-  const bool found = traverseBvh<AnyHit, false, Speculative>(nodes, triangles, loadRay(rays, i), hit);
+  const bool found = Layout::template traverse<AnyHit, Speculative>(nodes, triangles, loadRay(rays, i), hit);
   if constexpr (AnyHit) {
     occluded[i] = found ? 1 : 0;
   } else {
@@ -43,24 +60,23 @@ __device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* tria
   }
 }
 
-template <bool AnyHit>
-__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode* nodes, const GpuTriangle* triangles,
-                                                               const Ray* rays, int count, GpuHit* hits,
-                                                               std::uint8_t* occluded) {
+template <class Layout, bool AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const typename Layout::Node* nodes,
+                                                               const GpuTriangle* triangles, const Ray* rays,
+                                                               int count, GpuHit* hits, std::uint8_t* occluded) {
   const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
-  if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
+  if (i < count) traceOne<Layout, AnyHit>(nodes, triangles, rays, i, hits, occluded);
 }
 
 /// With MinBlocksPerSm > 1, ptxas caps the registers so that that many blocks
 /// fit on one multiprocessor (10: at most 48 registers, 62.5% occupancy, against
-/// 56-64 registers and 50% uncapped; 12 would spill 120 bytes): more warps to
-/// hide the dependent node loads' latency, paid for in 20-76 bytes of spills
-/// (TraceScheduling::PersistentHighOccupancy).
-template <bool AnyHit, bool Speculative = AnyHit, int MinBlocksPerSm = 1>
-__global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(const GpuBvhNode* nodes,
-                                                                         const GpuTriangle* triangles,
-                                                                         const Ray* rays, int count, GpuHit* hits,
-                                                                         std::uint8_t* occluded, int* nextRay) {
+/// 56-64 registers and 50% uncapped for the 2-wide kernels; 12 would spill 120
+/// bytes): more warps to hide the dependent node loads' latency, paid for in
+/// 20-76 bytes of spills (TraceScheduling::PersistentHighOccupancy).
+template <class Layout, bool AnyHit, bool Speculative = AnyHit, int MinBlocksPerSm = 1>
+__global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(
+    const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays, int count, GpuHit* hits,
+    std::uint8_t* occluded, int* nextRay) {
   const int lane = int(threadIdx.x) & (kWarpSize - 1);
   for (;;) {
     int base = 0;
@@ -68,7 +84,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTr
     base = __shfl_sync(0xFFFFFFFFu, base, 0);
     if (base >= count) return;
     const int i = base + lane;
-    if (i < count) traceOne<AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
+    if (i < count) traceOne<Layout, AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
   }
 }
 

@@ -16,7 +16,8 @@ namespace penumbra::cuda {
 /// The closest hit of every ray, in TriangleSoup numbering (GpuHit::triangle).
 /// Scheduling: OneRayPerThread or PersistentThreads; the wide any-hit
 /// traversal does not speculate, so PersistentWithoutSpeculation is
-/// PersistentThreads; PersistentWithContraction is not built for this layout (an Error).
+/// PersistentThreads; PersistentHighOccupancy caps the registers as for the 2-wide
+/// kernels; PersistentWithContraction is not built for this layout (an Error).
 Result<std::vector<GpuHit>> traceClosestWide(const GpuWideBvh& bvh, const std::vector<Ray>& rays,
                                              TraceScheduling scheduling = TraceScheduling::PersistentThreads);
 /// 1 where anything lies in (tMin, tMax), 0 elsewhere.
