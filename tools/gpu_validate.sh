@@ -147,11 +147,12 @@ PY
 rm -rf "$work"
 
 # Where the traversal kernels' time goes on the 1M mesh (issue 6's shadow-ray
-# aim): Nsight Compute, where the machine has it and lets us read counters.
+# aim): Nsight Compute, where the machine has it and lets us read counters
+# (PENUMBRA_SKIP_NCU=1 skips it, for a short run).
 ncu_bin=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
 { echo; echo "Nsight Compute, persistent traversal kernels on sphere-1M (primary, shadow, diffuse): ${ncu_bin:-not on this machine}"; } |
   log gpu_validate.txt
-if [[ -n "$ncu_bin" ]]; then
+if [[ -n "$ncu_bin" && -z "${PENUMBRA_SKIP_NCU:-}" ]]; then
   ours timeout 300 "$ncu_bin" --clock-control none --section SpeedOfLight --section Occupancy --section WarpStateStats \
     --section MemoryWorkloadAnalysis --section SchedulerStats --section LaunchStats -k regex:persistentTrace \
     "$bin/gpu_validate" --profile > "${out:-/tmp}/ncu.txt" 2>&1
