@@ -21,6 +21,8 @@ class EmbreeVisibility final : public Visibility {
   /// Each end is lifted along its normal by 1e-5 of the scene's diagonal and
   /// the segment is shortened by the same margin (at least 1e-4 of its length).
   bool visible(const DVec3& a, const DVec3& aNormal, const DVec3& b, const DVec3& bNormal) const override;
+  const EmbreeScene& embree() const { return *embree_; }
+  double margin() const { return margin_; }
 
  private:
   EmbreeVisibility(std::unique_ptr<EmbreeScene> embree, double margin);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -11,6 +12,7 @@
 #include "radiosity/gpu_form_factors.h"
 #include "radiosity/gpu_solver.h"
 #include "radiosity/memory.h"
+#include "radiosity/open_area.h"
 
 namespace penumbra {
 namespace {
@@ -88,9 +90,36 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     visibility = std::move(built.value());
     stats.set("bvh.build_seconds", since(start));
   }
+  // Elements partly inside solids solve for their open part (radiosity/open_area.h); the hemicube's
+  // centroid rows are point estimates that a buried share does not dilute.
+  std::vector<double> open;
+  if (options.restrictToOpenArea && settings.formFactors != "hemicube") {
+    start = std::chrono::steady_clock::now();
+    std::unique_ptr<EmbreeVisibility> own;
+    if (!visibility) {
+      Result<std::unique_ptr<EmbreeVisibility>> built = EmbreeVisibility::build(scene);
+      if (!built) return built.error();
+      own = std::move(built.value());
+    }
+    const EmbreeVisibility& tracer = visibility ? *visibility : *own;
+    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed);
+    stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
+    stats.set("mesh.open_area_seconds", since(start));
+  }
+  // The share of the meshed area the system solves on, once the areas are restricted.
+  const auto recordOpenArea = [&] {
+    if (open.empty()) return;
+    double total = 0.0, openArea = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      total += result.mesh.elements[i].area;
+      openArea += result.system.area[i];
+    }
+    stats.set("mesh.open_area_fraction", total > 0.0 ? openArea / total : 1.0);
+  };
   const FormFactorOptions ffOptions = FormFactorOptions::from(settings, options.seed, visibility.get());
-  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod(settings.formFactors, result.mesh, ffOptions);
-  if (!method) return method.error();
+  Result<std::unique_ptr<FormFactorMethod>> made = makeFormFactorMethod(settings.formFactors, result.mesh, ffOptions);
+  if (!made) return made.error();
+  std::unique_ptr<FormFactorMethod> method = std::move(made.value());
   stats.set("form_factors.method", settings.formFactors);
 
   const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
@@ -119,8 +148,10 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
       stats.set("bvh.triangles", std::int64_t(figures.triangles));
     } else {
-      f = computeFormFactorMatrix(*method.value(), n, counters);
+      f = computeFormFactorMatrix(*method, n, counters);
     }
+    if (!open.empty()) restrictToOpenArea(f, open, result.system.area);
+    recordOpenArea();
     recordCounters(stats, counters, since(start));
     const FormFactorChecks checks = checkFormFactors(f, result.system.area);
     recordChecks(stats, checks);
@@ -149,7 +180,10 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     spdlog::info("dense F would not fit; progressive refinement computes rows on demand ({} elements)", n);
     stats.set("solver.storage", std::string("rows on demand"));
     start = std::chrono::steady_clock::now();
-    OnDemandColumns columns(*method.value(), result.system.area);
+    for (std::size_t i = 0; i < open.size(); ++i) result.system.area[i] *= open[i];
+    recordOpenArea();
+    if (!open.empty()) method = restrictToOpenArea(std::move(method), open);
+    OnDemandColumns columns(*method, result.system.area);
     solved = solveSouthwell(result.system, columns, solve);
     const double seconds = since(start);
     stats.set("solver.seconds", seconds);

@@ -40,6 +40,10 @@ struct RadiosityOptions {
   /// and the raycast method's visibility rays traced there (radiosity/gpu_form_factors.h).
   std::string device = "cpu";
   GpuOptions gpu;
+  /// Solve for the open part of elements partly inside solids or behind
+  /// one-sided canopies (radiosity/open_area.h; analytic and raycast only).
+  /// Off gives the plain constant-element system, whose straddling elements leak.
+  bool restrictToOpenArea = true;
 };
 
 struct RadiosityResult {

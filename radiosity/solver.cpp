@@ -100,7 +100,8 @@ void OnDemandColumns::column(std::size_t i, std::span<double> out) {
   checks_.maxRowSum = rowsComputed_ == 0 ? rowSum : std::max(checks_.maxRowSum, rowSum);
   if (rowSum > 1.0 + FormFactorChecks::kRowSumSlack) ++checks_.rowsAboveOne;
   ++rowsComputed_;
-  for (std::size_t j = 0; j < out.size(); ++j) out[j] = area_[i] * double(row_[j]) / area_[j];
+  // An element wholly buried (radiosity/open_area.h) has no area to receive on.
+  for (std::size_t j = 0; j < out.size(); ++j) out[j] = area_[j] > 0.0 ? area_[i] * double(row_[j]) / area_[j] : 0.0;
 }
 
 Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f) {

@@ -61,13 +61,19 @@ TEST(Pipeline, CornellBoxEnergyBalance) {
   EXPECT_LE(r->checks->maxRowSum, 1.0 + 1e-3);
 }
 
-TEST(Pipeline, CornellBoxEscapeThroughTheFront) {
+/// The open Cornell box against the same box closed by a black window.
+struct EscapeThroughTheFront {
+  double emitted = 0.0, throughFront = 0.0, escapedOpen = 0.0, backOfLight = 0.0, walls = 0.0;
+};
+
+EscapeThroughTheFront escapeThroughTheFront(bool restrictToOpenArea) {
   Diagnostics diagnostics;
-  const Scene open = cornellBox();
-  const Scene closed = cornellBoxWithWindow();
-  Result<RadiosityResult> a = solveRadiosity(open, coarse("analytic", "jacobi"), diagnostics);
-  Result<RadiosityResult> b = solveRadiosity(closed, coarse("analytic", "jacobi"), diagnostics);
-  ASSERT_TRUE(a.ok() && b.ok());
+  RadiosityOptions options = coarse("analytic", "jacobi");
+  options.restrictToOpenArea = restrictToOpenArea;
+  Result<RadiosityResult> a = solveRadiosity(cornellBox(), options, diagnostics);
+  Result<RadiosityResult> b = solveRadiosity(cornellBoxWithWindow(), options, diagnostics);
+  EXPECT_TRUE(a.ok() && b.ok());
+  if (!a.ok() || !b.ok()) return {};
   const EnergyBalance open_ = energyBalance(a->system, *a->formFactors, a->solution.radiosity);
   const EnergyBalance closed_ = energyBalance(b->system, *b->formFactors, b->solution.radiosity);
   // The window absorbs all it receives, so its absorbed power is the power through the front.
@@ -77,21 +83,43 @@ TEST(Pipeline, CornellBoxEscapeThroughTheFront) {
   for (std::size_t i = 0; i < b->mesh.size(); ++i)
     for (std::uint32_t j = window.firstElement; j < window.firstElement + window.elementCount; ++j)
       throughFront += b->system.area[i] * b->solution.radiosity[i] * double(f(i, j));
-  const double emitted = sum(closed_.emitted);
-  std::printf("  through the front %.6g, escaped in the open box %.6g, left over when closed %.3g\n",
-              sum(throughFront), sum(open_.escaped), sum(closed_.escaped));
-  // Emitted = absorbed by the walls + through the front (what the window
-  // absorbs) + what the ceiling sends onto the back of the light, which hangs
-  // 0.1 below it: one-sided patches have no back to receive it.
-  const double backOfLight = sum(closed_.escaped);
-  const double walls = sum(closed_.absorbed) - sum(throughFront);  // the window absorbs all it receives
-  EXPECT_NEAR(walls + sum(throughFront) + backOfLight, emitted, 1e-6 * emitted);
-  EXPECT_GT(sum(throughFront), 0.25 * emitted);
-  EXPECT_GT(backOfLight, 0.0);
-  EXPECT_LT(backOfLight, 0.02 * emitted);
+  EscapeThroughTheFront e;
+  e.emitted = sum(closed_.emitted);
+  e.throughFront = sum(throughFront);
+  e.escapedOpen = sum(open_.escaped);
+  e.backOfLight = sum(closed_.escaped);
+  e.walls = sum(closed_.absorbed) - e.throughFront;  // the window absorbs all it receives
+  std::printf("  open-area restriction %s: through the front %.6g, escaped in the open box %.6g, left over when "
+              "closed %.3g\n", restrictToOpenArea ? "on" : "off", e.throughFront, e.escapedOpen, e.backOfLight);
+  return e;
+}
+
+TEST(Pipeline, CornellBoxEscapeThroughTheFront) {
+  // The plain constant-element system. Emitted = absorbed by the walls +
+  // through the front (what the window absorbs) + what falls on the back of
+  // the light, which hangs 0.1 below the ceiling: one-sided patches have no
+  // back to receive it; the elements straddling the light's rim and the
+  // blocks' footprints leak ~1% of the power there (radiosity/open_area.h).
+  const EscapeThroughTheFront plain = escapeThroughTheFront(false);
+  EXPECT_NEAR(plain.walls + plain.throughFront + plain.backOfLight, plain.emitted, 1e-6 * plain.emitted);
+  EXPECT_GT(plain.throughFront, 0.25 * plain.emitted);
+  EXPECT_GT(plain.backOfLight, 0.0);
+  EXPECT_LT(plain.backOfLight, 0.02 * plain.emitted);
   // The window adds a black receiver and changes no other radiosity, so what
   // the open box loses is what the window catches plus the light's back.
-  EXPECT_NEAR(sum(open_.escaped), sum(throughFront) + backOfLight, 1e-6 * emitted);
+  EXPECT_NEAR(plain.escapedOpen, plain.throughFront + plain.backOfLight, 1e-6 * plain.emitted);
+
+  // Solving for the open part of those elements: the balance still holds
+  // exactly, and the leak is down to a trace (only the 0.1 slit round the
+  // light's rim lets light behind it).
+  const EscapeThroughTheFront open = escapeThroughTheFront(true);
+  EXPECT_NEAR(open.walls + open.throughFront + open.backOfLight, open.emitted, 1e-6 * open.emitted);
+  EXPECT_GT(open.throughFront, 0.25 * open.emitted);
+  EXPECT_LT(std::abs(open.backOfLight), 1e-3 * open.emitted);
+  // The window identity holds only up to the partly buried elements whose
+  // rows the window lifts to the cap of a sum of 1 (restrictRowToOpenArea):
+  // measured 3.9e-4 of the emitted power at 236 elements.
+  EXPECT_NEAR(open.escapedOpen, open.throughFront + open.backOfLight, 1e-3 * open.emitted);
 }
 
 TEST(Pipeline, CsvHeadersFollowTheContract) {

@@ -139,10 +139,10 @@ TEST(PathTracerValidation, RadiosityDisplayMatchesPerWallAndConvergesWithElement
     std::printf("  %zu elements: largest wall error %.2f%%, mean %.2f%%\n", solved->mesh.size(), 100 * errors[k].first,
                 100 * errors[k].second);
   }
-  // Measured (Release, 2 cores): 131 elements, walls -5.7% to -11.6% (mean 8.3%); 897 elements, -2.0% to
-  // -3.4% (mean 2.6%); 1674 elements, -0.9% to -2.1% (mean 1.5%). The deficit is the constant elements'
-  // first-order leak where an element straddles a shadow or contact edge (the blocks' footprints, the
-  // light's rim), so it falls with the element size; at 1674 elements every wall is within 3%.
+  // Measured (Release, 2 cores): 131 elements, walls +3.4% to -8.2% (mean 4.4%); 1674 elements, +0.3% to
+  // -1.3% (mean 0.9%). Before elements straddling the blocks' footprints and the light's rim solved for their
+  // open part (radiosity/open_area.h) they leaked light (-5.7..-11.6% and -0.9..-2.1%); what is left is the
+  // display's vertex averaging and Gouraud interpolation across those edges, falling with the element size.
   EXPECT_LT(errors[1].first, 0.03);
   EXPECT_LT(errors[1].second, 0.5 * errors[0].second);
   EXPECT_LT(errors[1].first, 0.5 * errors[0].first);
@@ -157,10 +157,11 @@ TEST(PathTracerValidation, HybridOnTheDiffuseBoxCountsDirectLightOnce) {
   ASSERT_TRUE(out.ok()) << out.error().message;
   EXPECT_EQ(std::get<std::string>(*out->stats.find("render.integrator")), "hybrid");
   // Direct light is about half of what the walls reflect: counting it twice would miss by some 50%. Measured:
-  // -0.3% to -1.8% on the directly lit walls, -3.2% on the ceiling (all indirect: radiosity's own deficit).
+  // +0.3% to -0.6% on the directly lit walls, -1.1% on the ceiling (all indirect; -3.2% before the open-area
+  // restriction, radiosity/open_area.h).
   const std::pair<double, double> errors = compareWithPath(wallMeans(out->image, wallPixels(scene)), "hybrid");
-  EXPECT_LT(errors.first, 0.04);
-  EXPECT_LT(errors.second, 0.03);
+  EXPECT_LT(errors.first, 0.02);
+  EXPECT_LT(errors.second, 0.015);
 }
 
 TEST(RenderIntegrators, RadiosityShowsALoneEmitterAtItsRadiance) {

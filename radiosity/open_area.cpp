@@ -1,0 +1,124 @@
+#include "radiosity/open_area.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "engine/rng.h"
+#include "engine/sampling.h"
+#include "raytrace/embree_scene.h"
+
+namespace penumbra {
+namespace {
+
+/// Duff et al. 2017's frame around unit n.
+Vec3 aroundNormal(const Vec3& local, const Vec3& n) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  const Vec3 t(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x), b(c, sign + n.y * n.y * a, -n.y);
+  return local.x * t + local.y * b + local.z * n;
+}
+
+bool buried(const EmbreeScene& embree, const DVec3& p, const DVec3& n, double margin, Pcg32& rng) {
+  constexpr int side = 4;
+  static_assert(side * side == kOpenAreaRays);
+  const Vec3 origin(p + margin * n), normal(n);
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b) {
+      const Vec2 u((a + rng.nextFloat()) / side, (b + rng.nextFloat()) / side);
+      const Ray ray{origin, 0.0f, aroundNormal(sampleCosineHemisphere(u), normal), kInfinity};
+      RayHit hit;
+      if (!embree.intersect(ray, hit) || embree.surface(ray, hit).frontFace) return false;
+    }
+  return true;
+}
+
+std::vector<std::size_t> buriedElements(std::span<const double> openFraction) {
+  std::vector<std::size_t> buried;
+  for (std::size_t j = 0; j < openFraction.size(); ++j)
+    if (openFraction[j] <= 0.0) buried.push_back(j);
+  return buried;
+}
+
+/// Nothing reaches a wholly buried element either (it has no area to receive
+/// on), then the row is divided.
+double restrictRow(std::span<float> row, double openFraction, std::span<const std::size_t> buried) {
+  for (std::size_t j : buried) row[j] = 0.0f;
+  return restrictRowToOpenArea(row, openFraction);
+}
+
+class OpenAreaRows final : public FormFactorMethod {
+ public:
+  OpenAreaRows(std::unique_ptr<FormFactorMethod> method, std::span<const double> openFraction)
+      : method_(std::move(method)), open_(openFraction), buried_(buriedElements(openFraction)) {}
+  const char* name() const override { return method_->name(); }
+  void computeRow(std::size_t i, std::span<float> row, FormFactorCounters& counters) const override {
+    method_->computeRow(i, row, counters);
+    restrictRow(row, open_[i], buried_);
+  }
+
+ private:
+  std::unique_ptr<FormFactorMethod> method_;
+  std::span<const double> open_;
+  std::vector<std::size_t> buried_;
+};
+
+}  // namespace
+
+std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
+                                  std::uint64_t seed) {
+  std::vector<double> fraction(mesh.size(), 1.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t e = r.begin(); e < r.end(); ++e) {
+      constexpr int side = 8;
+      static_assert(side * side == kOpenAreaPoints);
+      Pcg32 rng(mix64(seed ^ mix64(e * 0xD1B54A32D192ED03ULL + 0x5F0A)), e);
+      // Strata of the element's bilinear map (a triangle: its last corner doubled), each point weighted by
+      // the map's Jacobian: on a grid mesh the strata follow the element's edges.
+      const Element& el = mesh.elements[e];
+      const DVec3 c0 = mesh.corner(el, 0), c1 = mesh.corner(el, 1), c2 = mesh.corner(el, 2);
+      const DVec3 c3 = el.vertexCount == 4 ? mesh.corner(el, 3) : c2;
+      double open = 0.0, total = 0.0;
+      for (int a = 0; a < side; ++a)
+        for (int b = 0; b < side; ++b) {
+          const double u = (a + rng.nextFloat()) / side, v = (b + rng.nextFloat()) / side;
+          const DVec3 p = (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
+          const double jacobian =
+              glm::length(glm::cross((1 - v) * (c1 - c0) + v * (c2 - c3), (1 - u) * (c3 - c0) + u * (c2 - c1)));
+          total += jacobian;
+          if (!buried(embree, p, el.normal, margin, rng)) open += jacobian;
+        }
+      fraction[e] = total > 0.0 ? open / total : 1.0;
+    }
+  });
+  return fraction;
+}
+
+double restrictRowToOpenArea(std::span<float> row, double openFraction) {
+  if (openFraction >= 1.0) return 1.0;
+  if (openFraction <= 0.0) {
+    std::fill(row.begin(), row.end(), 0.0f);
+    return 0.0;
+  }
+  const double sum = std::accumulate(row.begin(), row.end(), 0.0);
+  const double divisor = std::min(1.0, std::max(openFraction, sum));
+  for (float& f : row) f = float(f / divisor);
+  return divisor;
+}
+
+void restrictToOpenArea(FormFactorMatrix& f, std::span<const double> openFraction, std::span<double> area) {
+  const std::vector<std::size_t> buried = buriedElements(openFraction);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) area[i] *= restrictRow(f.row(i), openFraction[i], buried);
+  });
+}
+
+std::unique_ptr<FormFactorMethod> restrictToOpenArea(std::unique_ptr<FormFactorMethod> method,
+                                                     std::span<const double> openFraction) {
+  return std::make_unique<OpenAreaRows>(std::move(method), openFraction);
+}
+
+}  // namespace penumbra
