@@ -75,9 +75,12 @@ def main():
                         help="prefix of the .csv and .png files")
     args = parser.parse_args()
 
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    try:  # the tables need nothing beyond the standard library; the figures need matplotlib
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        plt = None
 
     areas = [40000, 20000, 10000, 5000] if args.quick else [40000, 20000, 10000, 5000, 2500]
     reference_area = args.reference_area or (2500 if args.quick else 1250)
@@ -124,6 +127,9 @@ def main():
         w.writeheader()
         w.writerows(ff_rows)
 
+    if plt is None:
+        print("wrote", args.out + "_{solvers,form_factors}.csv; matplotlib is missing, so the .png figures were not redrawn")
+        return
     fig, ax = plt.subplots(figsize=(6, 4))
     for solver in ["jacobi", "gauss-seidel", "southwell"]:
         rows = [r for r in solver_rows if r["solver"] == solver]
