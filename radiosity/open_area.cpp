@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "engine/math.h"
 #include "engine/rng.h"
 #include "engine/sampling.h"
 #include "raytrace/embree_scene.h"
@@ -13,12 +14,9 @@
 namespace penumbra {
 namespace {
 
-/// Duff et al. 2017's frame around unit n.
 Vec3 aroundNormal(const Vec3& local, const Vec3& n) {
-  const float sign = std::copysign(1.0f, n.z);
-  const float a = -1.0f / (sign + n.z);
-  const float c = n.x * n.y * a;
-  const Vec3 t(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x), b(c, sign + n.y * n.y * a, -n.y);
+  Vec3 t, b;
+  orthonormalBasis(n, t, b);
   return local.x * t + local.y * b + local.z * n;
 }
 
