@@ -82,6 +82,19 @@ PN_HOST_DEVICE inline float uniformConePdf(float cosThetaMax) { return 1.0f / (2
 /// Whitted tracer's profile. The same operations on the same values (halving
 /// is exact either way), so the same bits as the branch the GPU runs. Written
 /// with SSE because compilers turn plain selects back into the branch.
+PN_HOST_DEVICE inline Vec3 sampleUniformTriangleBranching(Vec2 u) {
+  float b0, b1;
+  if (u.x < u.y) {
+    b0 = u.x / 2.0f;
+    b1 = u.y - b0;
+  } else {
+    b1 = u.y / 2.0f;
+    b0 = u.x - b1;
+  }
+  return Vec3(b0, b1, 1.0f - b0 - b1);
+}
+
+/// sampleUniformTriangleBranching's bits; on the CPU by selects.
 PN_HOST_DEVICE inline Vec3 sampleUniformTriangle(Vec2 u) {
 #if defined(__SSE2__) && !defined(__CUDA_ARCH__)
   const __m128 x = _mm_set_ss(u.x), y = _mm_set_ss(u.y);
@@ -92,15 +105,7 @@ PN_HOST_DEVICE inline Vec3 sampleUniformTriangle(Vec2 u) {
   const float f0 = _mm_cvtss_f32(b0), f1 = _mm_cvtss_f32(b1);
   return Vec3(f0, f1, 1.0f - f0 - f1);
 #else
-  float b0, b1;
-  if (u.x < u.y) {
-    b0 = u.x / 2.0f;
-    b1 = u.y - b0;
-  } else {
-    b1 = u.y / 2.0f;
-    b0 = u.x - b1;
-  }
-  return Vec3(b0, b1, 1.0f - b0 - b1);
+  return sampleUniformTriangleBranching(u);
 #endif
 }
 
@@ -126,9 +131,13 @@ struct Distribution1DView {  // 16 bytes
 
   /// The item that u in [0,1) falls on; pdf is its probability (a mass, not
   /// a density). Items of weight zero are never chosen.
-  PN_HOST_DEVICE int sample(float u, float& pdf) const {
+  PN_HOST_DEVICE int sample(float u, float& pdf) const { return sampleWithin(u, 0, n, pdf); }
+
+  /// sample() with the search started from [lo, hi), which must hold u's
+  /// item (cdf[lo] <= u < cdf[hi] for the clamped u): a guide table's
+  /// narrowing (raytrace/filter.cpp) gives the same answer in fewer steps.
+  PN_HOST_DEVICE int sampleWithin(float u, int lo, int hi, float& pdf) const {
     u = glm::clamp(u, 0.0f, 0x1.fffffep-1f);
-    int lo = 0, hi = n;  // cdf[lo] <= u < cdf[hi]
     while (hi - lo > 1) {
       const int mid = lo + (hi - lo) / 2;
       if (cdf[mid] <= u) lo = mid;

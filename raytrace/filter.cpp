@@ -40,32 +40,21 @@ FilterSample Filter::sample(Vec2 u) const {
 float Filter::sample1D(float u, float& weight) const {
   const FilterView filter = view();
   if (guide_.empty()) return filter.sample1D(u, weight);
-  const float* cdf = filter.cdf;
   // Distribution1DView::sample's search, started from u's step: the bin b
   // with cdf[b] <= u < cdf[b + 1] lies between the step's first bin and the
   // next step's (inclusive), and that bin is unique, so the answer is the same.
   const float clamped = glm::clamp(u, 0.0f, 0x1.fffffep-1f);
   if (!(clamped >= 0.0f)) return filter.sample1D(u, weight);  // NaN: no step to start from
   const int step = int(clamped * float(kGuideSteps));
-  int lo = guide_[std::size_t(step)], hi = guide_[std::size_t(step) + 1] + 1;
-  while (hi - lo > 1) {
-    const int mid = lo + (hi - lo) / 2;
-    if (cdf[mid] <= clamped) lo = mid;
-    else hi = mid;
-  }
-  const int bin = lo;
-  const float mass = cdf[bin + 1] - cdf[bin];
-
-  const float radius = filter.radius;
-  const float within = mass > 0.0f ? glm::clamp((u - cdf[bin]) / mass, 0.0f, 1.0f) : 0.5f;
-  const float h = 2.0f * radius / float(kFilterBins);
-  const float x = glm::clamp(-radius + (float(bin) + within) * h, -radius, radius);
-  float value;
-  if (filter.kind == FilterKind::Gaussian)
-    value = std::fabs(x) <= radius ? glm::max(0.0f, std::exp(-x * x * gaussianInv_) - gaussianEdge_) : 0.0f;
-  else
-    value = filter.evaluate1D(x);
-  weight = value / filter.binValues[bin] * filter.binWeightScale;
+  const Distribution1DView d{filter.cdf, kFilterBins, 1.0f};
+  float mass;
+  const int bin = d.sampleWithin(clamped, guide_[std::size_t(step)], guide_[std::size_t(step) + 1] + 1, mass);
+  const float x = filter.positionInBin(bin, u);
+  // The gaussian with its two constants computed once (evaluate1D's expressions, so the same floats).
+  const float value = filter.kind == FilterKind::Gaussian
+                          ? (std::fabs(x) <= filter.radius ? glm::max(0.0f, std::exp(-x * x * gaussianInv_) - gaussianEdge_) : 0.0f)
+                          : filter.evaluate1D(x);
+  weight = filter.weightInBin(bin, value);
   return x;
 }
 

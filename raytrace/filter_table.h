@@ -77,16 +77,26 @@ struct FilterView {
         const Distribution1DView d{cdf, kFilterBins, 1.0f};
         float mass;
         const int bin = d.sample(u, mass);
-        const float within = mass > 0.0f ? glm::clamp((u - cdf[bin]) / mass, 0.0f, 1.0f) : 0.5f;
-        const float h = 2.0f * radius / float(kFilterBins);
-        const float x = glm::clamp(-radius + (float(bin) + within) * h, -radius, radius);
-        weight = evaluate1D(x) / binValues[bin] * binWeightScale;
+        const float x = positionInBin(bin, u);
+        weight = weightInBin(bin, evaluate1D(x));
         return x;
       }
     }
     weight = 0.0f;
     return 0.0f;
   }
+
+  /// A tabulated filter's offset for u once the CDF search has found u's bin
+  /// (cdf[bin] <= u < cdf[bin + 1]): linear within the bin.
+  PN_HOST_DEVICE float positionInBin(int bin, float u) const {
+    const float mass = cdf[bin + 1] - cdf[bin];
+    const float within = mass > 0.0f ? glm::clamp((u - cdf[bin]) / mass, 0.0f, 1.0f) : 0.5f;
+    const float h = 2.0f * radius / float(kFilterBins);
+    return glm::clamp(-radius + (float(bin) + within) * h, -radius, radius);
+  }
+
+  /// The weight f / pdf of an offset in `bin` where the filter's value is `value`.
+  PN_HOST_DEVICE float weightInBin(int bin, float value) const { return value / binValues[bin] * binWeightScale; }
 };
 
 /// The table a FilterView of a tabulated filter points into.

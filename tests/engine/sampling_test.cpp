@@ -263,31 +263,14 @@ TEST(Distribution1D, LeadingZerosAllZerosAndFrequencies) {
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(double(counts[i]) / n, weights[i] / 16.0, 4e-3) << "item " << i;
 }
 
-}  // namespace
-}  // namespace penumbra
-
-namespace penumbra {
-namespace {
-
 TEST(SampleUniformTriangle, SelectsGiveTheBranchsBits) {
-  // Heitz's map written as the branch the GPU runs; the CPU's selects must
-  // give the same floats, ties (u.x == u.y) and the ends of [0, 1) included.
-  auto branch = [](Vec2 u) {
-    float b0, b1;
-    if (u.x < u.y) {
-      b0 = u.x / 2.0f;
-      b1 = u.y - b0;
-    } else {
-      b1 = u.y / 2.0f;
-      b0 = u.x - b1;
-    }
-    return Vec3(b0, b1, 1.0f - b0 - b1);
-  };
+  // The CPU's selects against the branch the GPU runs: the same floats, ties
+  // (u.x == u.y) and the ends of [0, 1) included.
   std::vector<Vec2> us = {{0.0f, 0.0f}, {0.5f, 0.5f}, {0.0f, 0x1.fffffep-1f}, {0x1.fffffep-1f, 0.0f}, {0x1p-149f, 0.0f}};
   Pcg32 rng(41, 7);
   for (int i = 0; i < 100000; ++i) us.push_back({rng.nextFloat(), rng.nextFloat()});
   for (const Vec2& u : us) {
-    const Vec3 a = sampleUniformTriangle(u), b = branch(u);
+    const Vec3 a = sampleUniformTriangle(u), b = sampleUniformTriangleBranching(u);
     ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << u.x << ", " << u.y;
   }
 }
