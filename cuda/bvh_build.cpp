@@ -6,25 +6,14 @@
 #include <chrono>
 #include <limits>
 
+#include "engine/bounds.h"
 #include "engine/polygon_triangulate.h"
 
 namespace penumbra::cuda {
 
 namespace {
 
-struct Box {
-  Vec3 lo = Vec3(kInfinity);
-  Vec3 hi = Vec3(-kInfinity);
-  void extend(const Vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
-  void extend(const Box& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
-  /// In double: a float area overflows past extents of about 1e19, and the
-  /// SAH would then see every split as equally bad.
-  double area() const {
-    if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z)) return 0.0;
-    const DVec3 d = DVec3(hi) - DVec3(lo);
-    return 2.0 * (d.x * d.y + d.y * d.z + d.z * d.x);
-  }
-};
+using Box = Bounds3;
 
 struct PrimRef {
   Box box;
@@ -106,7 +95,7 @@ class Builder {
     std::vector<int> binCount(static_cast<std::size_t>(bins));
     std::vector<double> rightArea(static_cast<std::size_t>(bins));
     for (int axis = 0; axis < 3; ++axis) {
-      const double lo = centroids.lo[axis], extent = double(centroids.hi[axis]) - lo;
+      const double lo = centroids.lower[axis], extent = double(centroids.upper[axis]) - lo;
       if (!(extent > 0.0)) continue;
       const double scale = double(bins) / extent;
       std::fill(binBox.begin(), binBox.end(), Box{});
@@ -120,14 +109,14 @@ class Builder {
       Box sweep;
       for (int b = bins - 1; b > 0; --b) {
         sweep.extend(binBox[std::size_t(b)]);
-        rightArea[std::size_t(b)] = sweep.area();
+        rightArea[std::size_t(b)] = sweep.surfaceAreaInDouble();
       }
       Box leftBox;
       int leftCount = 0;
       for (int b = 1; b < bins; ++b) {  // split between bin b - 1 and bin b
         leftBox.extend(binBox[std::size_t(b - 1)]);
         leftCount += binCount[std::size_t(b - 1)];
-        const double cost = leftBox.area() * leftCount + rightArea[std::size_t(b)] * (count - leftCount);
+        const double cost = leftBox.surfaceAreaInDouble() * leftCount + rightArea[std::size_t(b)] * (count - leftCount);
         if (leftCount > 0 && leftCount < count && cost < bestCost) {
           bestCost = cost;
           bestAxis = axis;
@@ -136,7 +125,7 @@ class Builder {
       }
     }
 
-    const double nodeArea = node.box.area();
+    const double nodeArea = node.box.surfaceAreaInDouble();
     const double leafCost = count;
     const double splitCost = options_.traversalCost + (nodeArea > 0.0 ? bestCost / nodeArea : 0.0);
     if (bestAxis < 0) {
@@ -147,8 +136,8 @@ class Builder {
     }
     if (count <= options_.maxLeafTriangles && leafCost <= splitCost) return false;
 
-    const double lo = centroids.lo[bestAxis];
-    const double scale = double(bins) / (double(centroids.hi[bestAxis]) - lo);
+    const double lo = centroids.lower[bestAxis];
+    const double scale = double(bins) / (double(centroids.upper[bestAxis]) - lo);
     auto begin = refs_.begin() + first;
     auto it = std::partition(begin, begin + count,
                              [&](const PrimRef& r) { return binOf(r.centroid[bestAxis], lo, scale, bins) < bestBin; });
@@ -164,15 +153,15 @@ class Builder {
 
 void setChild(GpuBvhNode& out, int slot, const BuildNode& child, std::int32_t link) {
   Float4& xy = slot == 0 ? out.xy0 : out.xy1;
-  xy = {child.box.lo.x, child.box.hi.x, child.box.lo.y, child.box.hi.y};
+  xy = {child.box.lower.x, child.box.upper.x, child.box.lower.y, child.box.upper.y};
   if (slot == 0) {
-    out.z01.x = child.box.lo.z;
-    out.z01.y = child.box.hi.z;
+    out.z01.x = child.box.lower.z;
+    out.z01.y = child.box.upper.z;
     out.children.x = asFloat(link);
     out.children.z = asFloat(child.leaf() ? child.count : 0);
   } else {
-    out.z01.z = child.box.lo.z;
-    out.z01.w = child.box.hi.z;
+    out.z01.z = child.box.lower.z;
+    out.z01.w = child.box.upper.z;
     out.children.y = asFloat(link);
     out.children.w = asFloat(child.leaf() ? child.count : 0);
   }
@@ -230,7 +219,7 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
   for (std::size_t t = 0; t < triangleCount; ++t) {
     PrimRef& r = refs[t];
     for (int k = 0; k < 3; ++k) r.box.extend(vertices[3 * t + std::size_t(k)]);
-    r.centroid = 0.5f * r.box.lo + 0.5f * r.box.hi;  // lo + hi overflows near 3e38
+    r.centroid = 0.5f * r.box.lower + 0.5f * r.box.upper;  // lo + hi overflows near 3e38
     r.triangle = std::uint32_t(t);
   }
 
@@ -273,14 +262,14 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
   for (const BuildNode& n : tree)
     if (n.leaf() && n.count > 0) bvh.triangles[std::size_t(n.first + n.count - 1)].v1.w = std::bit_cast<float>(1u);
 
-  const double rootArea = tree[0].box.area();
+  const double rootArea = tree[0].box.surfaceAreaInDouble();
   double sah = 0.0;
   std::size_t leaves = 0;
   auto link = [&](int child) -> std::int32_t {
     const BuildNode& c = tree[std::size_t(child)];
     if (c.leaf()) {
       ++leaves;
-      if (rootArea > 0.0) sah += c.box.area() / rootArea * c.count;
+      if (rootArea > 0.0) sah += c.box.surfaceAreaInDouble() / rootArea * c.count;
       return ~std::int32_t(c.first);
     }
     return gpuIndex[std::size_t(child)];
@@ -298,7 +287,7 @@ Result<GpuBvh> buildGpuBvh(const std::vector<Vec3>& vertices, const BvhBuildOpti
     bvh.nodes.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) {
       const BuildNode& n = tree[std::size_t(order[k])];
-      if (rootArea > 0.0) sah += options.traversalCost * n.box.area() / rootArea;
+      if (rootArea > 0.0) sah += options.traversalCost * n.box.surfaceAreaInDouble() / rootArea;
       setChild(bvh.nodes[k], 0, tree[std::size_t(n.left)], link(n.left));
       setChild(bvh.nodes[k], 1, tree[std::size_t(n.right)], link(n.right));
     }

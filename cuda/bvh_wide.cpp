@@ -8,27 +8,15 @@
 #include <string>
 
 #include "cuda/bvh_wide_traverse.h"
+#include "engine/bounds.h"
 
 namespace penumbra::cuda {
 
 namespace {
 
-struct Box {
-  float lo[3] = {kInfinity, kInfinity, kInfinity};
-  float hi[3] = {-kInfinity, -kInfinity, -kInfinity};
-  void extend(const Box& b) {
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], b.lo[a]), hi[a] = std::max(hi[a], b.hi[a]);
-  }
-  void extend(const Float4& p) {
-    const float c[3] = {p.x, p.y, p.z};
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
-  }
-  double area() const {
-    if (!(lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2])) return 0.0;
-    const double dx = double(hi[0]) - lo[0], dy = double(hi[1]) - lo[1], dz = double(hi[2]) - lo[2];
-    return 2.0 * (dx * dy + dy * dz + dz * dx);
-  }
-};
+using Box = Bounds3;
+
+Vec3 position(const Float4& p) { return {p.x, p.y, p.z}; }
 
 /// The binary tree again, with every box (the root's too) and each subtree's height.
 struct TreeNode {
@@ -43,9 +31,8 @@ struct TreeNode {
 Box linkBox(const GpuBvhNode& n, int slot) {
   const Float4& xy = slot == 0 ? n.xy0 : n.xy1;
   Box b;
-  b.lo[0] = xy.x, b.hi[0] = xy.y, b.lo[1] = xy.z, b.hi[1] = xy.w;
-  b.lo[2] = slot == 0 ? n.z01.x : n.z01.z;
-  b.hi[2] = slot == 0 ? n.z01.y : n.z01.w;
+  b.lower = Vec3(xy.x, xy.z, slot == 0 ? n.z01.x : n.z01.z);
+  b.upper = Vec3(xy.y, xy.w, slot == 0 ? n.z01.y : n.z01.w);
   return b;
 }
 
@@ -105,7 +92,7 @@ Result<std::vector<TreeNode>> readBinaryTree(const GpuBvh& binary) {
       part.count = side == 0 ? half : leaf.count - half;
       for (int t = part.first; t < part.first + part.count; ++t) {
         const GpuTriangle& tri = binary.triangles[std::size_t(t)];
-        part.box.extend(tri.v0), part.box.extend(tri.v1), part.box.extend(tri.v2);
+        part.box.extend(position(tri.v0)), part.box.extend(position(tri.v1)), part.box.extend(position(tri.v2));
       }
       (side == 0 ? tree[i].left : tree[i].right) = int(tree.size());
       tree.push_back(part);
@@ -141,7 +128,7 @@ std::uint8_t quantiseAxis(GpuWideNode& node, int axis, const std::vector<Box>& b
     const double step = double(scale);
     bool covered = true;
     for (std::size_t s = 0; s < boxes.size() && covered; ++s) {
-      const float lo = boxes[s].lo[axis], hi = boxes[s].hi[axis];
+      const float lo = boxes[s].lower[axis], hi = boxes[s].upper[axis];
       // A first guess in double, then outward until the decoded plane, as the traversal computes it, holds.
       double q = std::floor((double(lo) - double(origin)) / step);
       std::uint32_t qlo = std::uint32_t(std::clamp(q, 0.0, 255.0));
@@ -163,8 +150,8 @@ void quantise(GpuWideNode& node, const std::vector<Box>& boxes) {
   Box all;
   for (const Box& b : boxes) all.extend(b);
   for (int axis = 0; axis < 3; ++axis) {
-    node.origin[axis] = all.lo[axis];
-    node.exponent[axis] = quantiseAxis(node, axis, boxes, all.lo[axis], all.hi[axis]);
+    node.origin[axis] = all.lower[axis];
+    node.exponent[axis] = quantiseAxis(node, axis, boxes, all.lower[axis], all.upper[axis]);
   }
 }
 
@@ -222,7 +209,7 @@ Result<GpuWideBvh> buildGpuWideBvh(const GpuBvh& binary, const WideBvhOptions& o
           if (j != i) deepest = std::max(deepest, height(children[j]));
         const int pushesAfter = int(children.size());  // (children + 1) - 1
         if (pushesAfter + deepest > item.budget) continue;
-        if (c.box.area() > bestArea) bestArea = c.box.area(), best = int(i);
+        if (c.box.surfaceAreaInDouble() > bestArea) bestArea = c.box.surfaceAreaInDouble(), best = int(i);
       }
       if (best < 0) break;
       const TreeNode& opened = tree[std::size_t(children[std::size_t(best)])];

@@ -40,6 +40,12 @@ Agreement agreement(const ReferenceHit& reference, const GpuHit& hit) {
 
 }  // namespace
 
+std::vector<ReferenceHit> asReferenceHits(const std::vector<GpuHit>& hits) {
+  std::vector<ReferenceHit> reference(hits.size());
+  for (std::size_t i = 0; i < hits.size(); ++i) reference[i] = {hits[i].t, hits[i].triangle};
+  return reference;
+}
+
 HitComparison compareClosestHits(const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits) {
   HitComparison c;
   c.rays = std::min(reference.size(), hits.size());

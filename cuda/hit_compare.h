@@ -50,6 +50,9 @@ struct HitComparison {
 
 HitComparison compareClosestHits(const std::vector<ReferenceHit>& reference, const std::vector<GpuHit>& hits);
 
+/// A GPU tracer's hits as the reference side of a comparison (one kernel or layout against another).
+std::vector<ReferenceHit> asReferenceHits(const std::vector<GpuHit>& hits);
+
 /// Occlusion answers; a difference counts as a mismatch (there is no distance to tie on).
 HitComparison compareOcclusion(const std::vector<std::uint8_t>& reference, const std::vector<std::uint8_t>& occluded);
 

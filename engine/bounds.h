@@ -28,6 +28,13 @@ struct Bounds3 {  // 24 bytes
     const Vec3 d = diagonal();
     return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
   }
+  /// surfaceArea in double: the float one overflows past extents of about 1e19,
+  /// where a BVH builder's SAH would see every split as equally bad.
+  PN_HOST_DEVICE double surfaceAreaInDouble() const {
+    if (empty()) return 0.0;
+    const double dx = double(upper.x) - lower.x, dy = double(upper.y) - lower.y, dz = double(upper.z) - lower.z;
+    return 2.0 * (dx * dy + dy * dz + dz * dx);
+  }
   PN_HOST_DEVICE bool contains(const Vec3& p) const {
     return p.x >= lower.x && p.x <= upper.x && p.y >= lower.y && p.y <= upper.y && p.z >= lower.z && p.z <= upper.z;
   }

@@ -275,19 +275,13 @@ std::size_t closestDifferences(const std::vector<GpuHit>& binary, const std::vec
   return differences;
 }
 
-std::vector<ReferenceHit> asReference(const std::vector<GpuHit>& hits) {
-  std::vector<ReferenceHit> r(hits.size());
-  for (std::size_t i = 0; i < hits.size(); ++i) r[i] = {hits[i].t, hits[i].triangle};
-  return r;
-}
-
 void expectSameAnswersAsBinary(const TriangleSoup& soup, const Camera& camera, const Bounds3& bounds,
                                int mergeLeavesUpTo) {
   const GpuBvh binary = buildBinary(soup.vertices);
   const GpuWideBvh wide = buildWide(binary, mergeLeavesUpTo);
   const std::vector<Ray> primary = primaryRays(camera, 192, 192);
   const std::vector<GpuHit> primaryHits = traceClosestOnHost(binary, primary);
-  const std::vector<ReferenceHit> reference = asReference(primaryHits);
+  const std::vector<ReferenceHit> reference = asReferenceHits(primaryHits);
   struct Batch {
     const char* name;
     std::vector<Ray> rays;
@@ -316,8 +310,8 @@ void expectSameAnswersAsBinary(const TriangleSoup& soup, const Camera& camera, c
       // bvh_build_test.cpp only the any-hit answers are held to a rule: every
       // difference is re-decided in double precision (cuda/exact_reference.h),
       // and none may be the wide layout's error. The closest hits are printed.
-      HitComparison c = compareClosestHits(asReference(hb), hw);
-      arbitrateClosestHits(c, soup.vertices, b.rays, asReference(hb), hw);
+      HitComparison c = compareClosestHits(asReferenceHits(hb), hw);
+      arbitrateClosestHits(c, soup.vertices, b.rays, asReferenceHits(hb), hw);
       HitComparison a = compareOcclusion(anyBinary, anyWide);
       arbitrateOcclusion(a, soup.vertices, b.rays, anyBinary, anyWide);
       EXPECT_EQ(a.candidateErrors + a.undecided, 0u) << "along edge, any hit: " << a.summary();
@@ -410,7 +404,7 @@ TEST(GpuWideBvh, MillionTriangleMeshStatsAndHostSpeed) {
               binary.stats.bytesPerTriangle(), double(binary.nodes.size() * sizeof(GpuBvhNode)) / double(soup.size()),
               binary.stats.maxDepth, binary.stats.buildSeconds);
   const std::vector<Ray> primary = primaryRays(scene.camera, 256, 256);
-  const std::vector<ReferenceHit> reference = asReference(traceClosestOnHost(binary, primary));
+  const std::vector<ReferenceHit> reference = asReferenceHits(traceClosestOnHost(binary, primary));
   const std::vector<Ray> shadow = shadowRays(soup, primary, reference, scene.bounds(), 3);
   const std::vector<Ray> diffuse = diffuseRays(soup, primary, reference, 4);
   auto mrays = [](std::size_t n, auto&& trace) {

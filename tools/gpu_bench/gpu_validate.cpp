@@ -7,12 +7,14 @@
 // Exit status 1 when any validation fails, 2 when there is no device.
 // tools/gpu_validate.sh runs it.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +79,34 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
   return run;
 }
 
+/// The three timed ray kinds of a scene: primary rays, and shadow and diffuse
+/// rays from where Embree's primary hits landed (cuda/ray_sets.h).
+struct RayKinds {
+  std::vector<Ray> primary, shadow, diffuse;
+  static constexpr const char* kNames[3] = {"primary", "shadow", "diffuse"};
+  static constexpr TraceQuery kQueries[3] = {TraceQuery::Closest, TraceQuery::Any, TraceQuery::Closest};
+  const std::vector<Ray>& operator[](int k) const { return k == 0 ? primary : (k == 1 ? shadow : diffuse); }
+};
+
+RayKinds rayKinds(const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree, std::vector<Ray> primary) {
+  const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
+  RayKinds kinds;
+  kinds.shadow = shadowRays(soup, primary, reference.hits, scene.bounds(), 2);
+  kinds.diffuse = diffuseRays(soup, primary, reference.hits, 3);
+  kinds.primary = std::move(primary);
+  return kinds;
+}
+
+/// Mrays/s of the default persistent kernels on each kind.
+std::array<double, 3> timeKinds(const GpuBvh& bvh, const RayKinds& kinds, const TraceBenchOptions& options = {}) {
+  std::array<double, 3> mrays{};
+  for (int k = 0; k < 3; ++k) {
+    const Result<TraceTiming> t = timeTrace(bvh, kinds[k], RayKinds::kQueries[k], options);
+    if (t) mrays[std::size_t(k)] = t->mraysPerSecond();
+  }
+  return mrays;
+}
+
 /// Mismatches per row re-decided in double precision (brute force over the triangles).
 constexpr std::size_t kArbitrationCap = 400;
 
@@ -91,9 +121,7 @@ void contractionRow(const char* sceneName, const char* kind, const GpuBvh& bvh, 
   if (query == TraceQuery::Closest) {
     const Result<std::vector<GpuHit>> fused = traceClosest(bvh, rays, TraceScheduling::PersistentWithContraction);
     if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
-    std::vector<ReferenceHit> asReference(plainHits.size());
-    for (std::size_t i = 0; i < plainHits.size(); ++i) asReference[i] = {plainHits[i].t, plainHits[i].triangle};
-    c = compareClosestHits(asReference, fused.value());
+    c = compareClosestHits(asReferenceHits(plainHits), fused.value());
   } else {
     const Result<std::vector<std::uint8_t>> fused = traceAny(bvh, rays, TraceScheduling::PersistentWithContraction);
     if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
@@ -196,8 +224,25 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
 /// with and without merged leaves: speed against the 2-wide kernels on the
 /// same rays, and answers that must equal theirs (the same triangle or an
 /// exact tie; any-hit identical).
-void wideLayoutRows(const char* name, const GpuBvh& binary,
-                    const std::vector<std::pair<const char*, const std::vector<Ray>*>>& sets) {
+void wideLayoutRows(const char* name, const GpuBvh& binary, const RayKinds& kinds) {
+  // The 2-wide kernels' answers and speed, once for both wide variants.
+  std::vector<GpuHit> twoHits[3];
+  std::vector<std::uint8_t> twoOccluded[3];
+  const std::array<double, 3> twoMrays = timeKinds(binary, kinds);
+  for (int k = 0; k < 3; ++k) {
+    const bool closest = RayKinds::kQueries[k] == TraceQuery::Closest;
+    Status traced;
+    if (closest) {
+      Result<std::vector<GpuHit>> hits = traceClosest(binary, kinds[k]);
+      if (hits) twoHits[k] = std::move(hits.value());
+      else traced = Error{hits.error().message};
+    } else {
+      Result<std::vector<std::uint8_t>> occluded = traceAny(binary, kinds[k]);
+      if (occluded) twoOccluded[k] = std::move(occluded.value());
+      else traced = Error{occluded.error().message};
+    }
+    if (!traced) { std::printf("error: %s\n", traced.message().c_str()); allPassed = false; return; }
+  }
   for (int merge : {0, 4}) {
     WideBvhOptions options;
     options.mergeLeavesUpTo = merge;
@@ -205,27 +250,24 @@ void wideLayoutRows(const char* name, const GpuBvh& binary,
     if (!wide) { std::printf("error: %s\n", wide.error().message.c_str()); allPassed = false; return; }
     std::string line;
     bool ok = true;
-    for (const auto& [kind, rays] : sets) {
-      const TraceQuery query = std::string(kind) == "shadow" ? TraceQuery::Any : TraceQuery::Closest;
+    for (int k = 0; k < 3; ++k) {
+      const TraceQuery query = RayKinds::kQueries[k];
       HitComparison c;
       if (query == TraceQuery::Closest) {
-        const Result<std::vector<GpuHit>> two = traceClosest(binary, *rays), eight = traceClosestWide(wide.value(), *rays);
-        if (!two || !eight) { std::printf("error: wide layout trace failed\n"); allPassed = false; return; }
-        std::vector<ReferenceHit> asReference(two->size());
-        for (std::size_t i = 0; i < two->size(); ++i) asReference[i] = {two.value()[i].t, two.value()[i].triangle};
-        c = compareClosestHits(asReference, eight.value());
+        const Result<std::vector<GpuHit>> eight = traceClosestWide(wide.value(), kinds[k]);
+        if (!eight) { std::printf("error: %s\n", eight.error().message.c_str()); allPassed = false; return; }
+        c = compareClosestHits(asReferenceHits(twoHits[k]), eight.value());
       } else {
-        const Result<std::vector<std::uint8_t>> two = traceAny(binary, *rays), eight = traceAnyWide(wide.value(), *rays);
-        if (!two || !eight) { std::printf("error: wide layout trace failed\n"); allPassed = false; return; }
-        c = compareOcclusion(two.value(), eight.value());
+        const Result<std::vector<std::uint8_t>> eight = traceAnyWide(wide.value(), kinds[k]);
+        if (!eight) { std::printf("error: %s\n", eight.error().message.c_str()); allPassed = false; return; }
+        c = compareOcclusion(twoOccluded[k], eight.value());
       }
       ok = ok && c.mismatches == 0;
-      const Result<TraceTiming> t8 = timeTraceWide(wide.value(), *rays, query);
-      const Result<TraceTiming> t2 = timeTrace(binary, *rays, query);
-      const double m8 = t8 ? t8->mraysPerSecond() : 0.0, m2 = t2 ? t2->mraysPerSecond() : 0.0;
+      const Result<TraceTiming> t8 = timeTraceWide(wide.value(), kinds[k], query);
+      const double m8 = t8 ? t8->mraysPerSecond() : 0.0, m2 = twoMrays[std::size_t(k)];
       char part[160];
-      std::snprintf(part, sizeof(part), " %s %.1f Mr/s (%.2fx 2-wide, %zu mism)", kind, m8, m2 > 0 ? m8 / m2 : 0.0,
-                    c.mismatches);
+      std::snprintf(part, sizeof(part), " %s %.1f Mr/s (%.2fx 2-wide, %zu mism)", RayKinds::kNames[k], m8,
+                    m2 > 0 ? m8 / m2 : 0.0, c.mismatches);
       line += part;
     }
     allPassed = allPassed && ok;
@@ -248,14 +290,10 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
       name, bvh.stats.triangles, bvh.stats.buildSeconds * 1e3, embreeSeconds * 1e3, bvh.stats.nodes, bvh.stats.leaves,
       bvh.stats.maxDepth, bvh.stats.sahCost, bvh.stats.bytesPerTriangle());
 
-  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
-  const EmbreeRun primaryReference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
-  const std::vector<Ray> shadow = shadowRays(soup, primary, primaryReference.hits, scene.bounds(), 2);
-  const std::vector<Ray> diffuse = diffuseRays(soup, primary, primaryReference.hits, 3);
-  traceRow(name, "primary", bvh, *embree.value(), soup, primary, TraceQuery::Closest, true);
-  traceRow(name, "shadow", bvh, *embree.value(), soup, shadow, TraceQuery::Any, true);
-  traceRow(name, "diffuse", bvh, *embree.value(), soup, diffuse, TraceQuery::Closest, true);
-  wideLayoutRows(name, bvh, {{"primary", &primary}, {"shadow", &shadow}, {"diffuse", &diffuse}});
+  const RayKinds kinds = rayKinds(scene, soup, *embree.value(), primaryRays(scene.camera, width, height));
+  for (int k = 0; k < 3; ++k)
+    traceRow(name, RayKinds::kNames[k], bvh, *embree.value(), soup, kinds[k], RayKinds::kQueries[k], true);
+  wideLayoutRows(name, bvh, kinds);
   const std::pair<HardRayKind, const char*> hard[] = {{HardRayKind::StartOnSurface, "start-surface"},
                                                       {HardRayKind::Grazing, "grazing"},
                                                       {HardRayKind::AtEdgeOrVertex, "edge/vertex"}};
@@ -266,20 +304,11 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
 }
 
 /// The same rays in 8 x 4 pixel tiles instead of scanlines (cuda/ray_sets.h),
-/// default BVH: what ray order alone is worth to the kernels.
-void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree, int width,
-                 int height) {
-  const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices);
-  if (!bvh) { std::printf("error: %s\n", bvh.error().message.c_str()); allPassed = false; return; }
-  const std::vector<Ray> primary = tiledPrimaryRays(scene.camera, width, height);
-  const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
-  const std::vector<Ray> sets[3] = {primary, shadowRays(soup, primary, reference.hits, scene.bounds(), 2),
-                                    diffuseRays(soup, primary, reference.hits, 3)};
-  double mrays[3] = {0.0, 0.0, 0.0};
-  for (int k = 0; k < 3; ++k) {
-    const Result<TraceTiming> t = timeTrace(bvh.value(), sets[k], k == 1 ? TraceQuery::Any : TraceQuery::Closest);
-    if (t) mrays[k] = t->mraysPerSecond();
-  }
+/// on `bvh`: what ray order alone is worth to the kernels.
+void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree,
+                 const GpuBvh& bvh, int width, int height) {
+  const std::array<double, 3> mrays =
+      timeKinds(bvh, rayKinds(scene, soup, embree, tiledPrimaryRays(scene.camera, width, height)));
   row("%-12s rays in 8x4 pixel tiles, default BVH | primary %7.1f shadow %7.1f diffuse %7.1f Mr/s", name, mrays[0],
       mrays[1], mrays[2]);
 }
@@ -291,29 +320,24 @@ void bvhVariants(const char* name, const Scene& scene, int width, int height) {
   const TriangleSoup soup = flattenScene(scene);
   Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
   if (!embree) { std::printf("error: %s\n", embree.error().message.c_str()); allPassed = false; return; }
-  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
-  const EmbreeRun reference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
-  const std::vector<Ray> shadow = shadowRays(soup, primary, reference.hits, scene.bounds(), 2);
-  const std::vector<Ray> diffuse = diffuseRays(soup, primary, reference.hits, 3);
+  const RayKinds kinds = rayKinds(scene, soup, *embree.value(), primaryRays(scene.camera, width, height));
   const std::pair<int, float> variants[] = {{4, 1.0f}, {2, 1.0f}, {8, 1.0f}, {4, 0.5f}, {4, 2.0f}};
+  std::optional<GpuBvh> defaultBvh;
   for (const auto& [leaf, cost] : variants) {
     BvhBuildOptions options;
     options.maxLeafTriangles = leaf;
     options.traversalCost = cost;
-    const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices, options);
+    Result<GpuBvh> bvh = buildGpuBvh(soup.vertices, options);
     if (!bvh) { std::printf("error: %s\n", bvh.error().message.c_str()); allPassed = false; return; }
-    double mrays[3] = {0.0, 0.0, 0.0};
-    const std::vector<Ray>* sets[3] = {&primary, &shadow, &diffuse};
-    for (int k = 0; k < 3; ++k) {
-      const Result<TraceTiming> t = timeTrace(bvh.value(), *sets[k], k == 1 ? TraceQuery::Any : TraceQuery::Closest);
-      if (t) mrays[k] = t->mraysPerSecond();
-    }
+    const std::array<double, 3> mrays = timeKinds(bvh.value(), kinds);
     row("%-12s BVH leaf <= %d, traversal cost %.1f: %6zu nodes, %5.1f bytes/triangle, SAH %6.1f | primary %7.1f "
         "shadow %7.1f diffuse %7.1f Mr/s",
         name, leaf, double(cost), bvh->stats.nodes, bvh->stats.bytesPerTriangle(), bvh->stats.sahCost, mrays[0],
         mrays[1], mrays[2]);
+    const BvhBuildOptions defaults;
+    if (leaf == defaults.maxLeafTriangles && cost == defaults.traversalCost) defaultBvh = std::move(bvh.value());
   }
-  rayOrderRow(name, scene, soup, *embree.value(), width, height);
+  if (defaultBvh) rayOrderRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
 }
 
 /// Every precision on one random system: a full solve against the double
@@ -375,20 +399,13 @@ int profileRun() {
   const Result<GpuBvh> bvh = buildGpuBvh(soup.vertices);
   Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
   if (!bvh || !embree) return 1;
-  const std::vector<Ray> primary = primaryRays(scene.camera, 1920, 1080);
-  const EmbreeRun reference = traceEmbree(*embree.value(), soup, primary, TraceQuery::Closest);
-  const std::pair<const char*, std::vector<Ray>> sets[] = {
-      {"primary", primary},
-      {"shadow", shadowRays(soup, primary, reference.hits, scene.bounds(), 2)},
-      {"diffuse", diffuseRays(soup, primary, reference.hits, 3)}};
+  const RayKinds kinds = rayKinds(scene, soup, *embree.value(), primaryRays(scene.camera, 1920, 1080));
   TraceBenchOptions once;
   once.warmup = 0;
   once.repeats = 1;
-  for (const auto& [kind, rays] : sets) {
-    const Result<TraceTiming> t =
-        timeTrace(bvh.value(), rays, std::string(kind) == "shadow" ? TraceQuery::Any : TraceQuery::Closest, once);
-    std::printf("profile %s: %zu rays, %.1f Mr/s\n", kind, rays.size(), t ? t->mraysPerSecond() : 0.0);
-  }
+  const std::array<double, 3> mrays = timeKinds(bvh.value(), kinds, once);
+  for (int k = 0; k < 3; ++k)
+    std::printf("profile %s: %zu rays, %.1f Mr/s\n", RayKinds::kNames[k], kinds[k].size(), mrays[std::size_t(k)]);
   return 0;
 }
 
