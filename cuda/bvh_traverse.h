@@ -107,17 +107,22 @@ PN_HOST_DEVICE inline PreparedRay prepare(const Ray& ray) {
 }
 
 /// Entry and exit of one child box, pbrt's conservative slab test: the far
-/// distance is widened by 2 gamma(3) so that rounding never loses a box the ray touches.
+/// distances are widened by 2 gamma(3) so that rounding never loses a box the ray touches.
 PN_HOST_DEVICE inline bool slabTest(const PreparedRay& r, float loX, float hiX, float loY, float hiY, float loZ,
                                     float hiZ, float tFar, float& tEnter) {
   const float x0 = (loX - r.ox) * r.idx, x1 = (hiX - r.ox) * r.idx;
   const float y0 = (loY - r.oy) * r.idy, y1 = (hiY - r.oy) * r.idy;
   const float z0 = (loZ - r.oz) * r.idz, z1 = (hiZ - r.oz) * r.idz;
   const float enter = maxf(maxf(minf(x0, x1), minf(y0, y1)), maxf(minf(z0, z1), r.tMin));
-  // The box's own exit is widened (not the ray's tFar): a hit on the box's
-  // face, the usual place of a triangle's edge, must not be culled by rounding.
-  const float boxExit = minf(minf(maxf(x0, x1), maxf(y0, y1)), maxf(z0, z1)) * (1.0f + 2.0f * gammaBound(3));
-  const float exit = minf(boxExit, tFar);
+  // The box's own exit is widened, so that a hit on the box's face, the
+  // usual place of a triangle's edge, is not culled by rounding; so is the
+  // ray's tFar, since the entry distance is rounded too: a box entered within
+  // rounding of the nearest hit so far may hold a hit an ulp nearer (two
+  // triangles at a shared vertex), and whether such a box is opened must not
+  // depend on how the layout boxes the triangles, or the closest hit would.
+  constexpr float kWiden = 1.0f + 2.0f * gammaBound(3);
+  const float boxExit = minf(minf(maxf(x0, x1), maxf(y0, y1)), maxf(z0, z1)) * kWiden;
+  const float exit = minf(boxExit, tFar * kWiden);
   tEnter = enter;
   return enter <= exit;
 }
@@ -157,6 +162,11 @@ PN_HOST_DEVICE inline float edgeFunctionInDouble(const ShearedVertex& p, const S
 /// every triangle that holds it and the products are not fused, so the edge
 /// function of a shared edge is still the exact negation of its neighbour's:
 /// the test stays watertight.
+/// A ray in the triangle's plane sees it as a segment: all three edge
+/// functions are zero in exact arithmetic and the triangle is missed, as a
+/// zero determinant is. In double they are rounding noise of random signs, a
+/// hit by chance, so where all three are within double rounding of zero
+/// (the bound of triangleTest's float filter at 2^-53) they are returned as zero.
 PN_HOST_DEVICE inline EdgeFunctions edgeFunctionsInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
                                                           const Float4& v1, const Float4& v2) {
   const Vec3& d = ray.direction;
@@ -165,8 +175,42 @@ PN_HOST_DEVICE inline EdgeFunctions edgeFunctionsInDouble(const Ray& ray, int kx
   const ShearedVertex a = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v0);
   const ShearedVertex b = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v1);
   const ShearedVertex c = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v2);
-  return {edgeFunctionInDouble(c, b), edgeFunctionInDouble(a, c), edgeFunctionInDouble(b, a),
-          float(a.z), float(b.z), float(c.z)};
+  EdgeFunctions e{edgeFunctionInDouble(c, b), edgeFunctionInDouble(a, c), edgeFunctionInDouble(b, a),
+                  float(a.z), float(b.z), float(c.z)};
+  const Vec3& o = ray.origin;
+  auto translatedSize = [&](const Float4& p) {
+    return fmax(fmax(fabs(double(p.x) - o.x), fabs(double(p.y) - o.y)), fabs(double(p.z) - o.z));
+  };
+  auto shearedSize = [](const ShearedVertex& p) { return fmax(fabs(p.x), fabs(p.y)); };
+  const double translated = fmax(fmax(translatedSize(v0), translatedSize(v1)), translatedSize(v2));
+  const double sheared = fmax(fmax(shearedSize(a), shearedSize(b)), shearedSize(c));
+  constexpr double kUnit = 1.1102230246251565e-16;  // 2^-53
+  const double coordinateError = 6.0 * kUnit * translated;
+  const double bound = 2.0 * (4.0 * sheared * coordinateError + 2.0 * coordinateError * coordinateError +
+                              4.0 * kUnit * sheared * sheared);
+  if (fmax(fmax(fabs(double(e.eu)), fabs(double(e.ev))), fabs(double(e.ew))) <= bound) e.eu = e.ev = e.ew = 0.0f;
+  return e;
+}
+
+/// The distance to the plane of (v0, v1, v2) along the ray, every step in
+/// double from the float inputs (shearInDouble's vertices, unrounded edge
+/// functions), for a float distance too close to tMin for its side to be
+/// certain. NaN for a ray in the triangle's plane (zero determinant).
+PN_HOST_DEVICE inline double distanceInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
+                                              const Float4& v1, const Float4& v2) {
+  const Vec3& d = ray.direction;
+  const double dz = pickDouble(d.x, d.y, d.z, kz);
+  const double sx = pickDouble(d.x, d.y, d.z, kx) / dz, sy = pickDouble(d.x, d.y, d.z, ky) / dz, sz = 1.0 / dz;
+  const ShearedVertex a = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v0);
+  const ShearedVertex b = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v1);
+  const ShearedVertex c = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v2);
+  auto edge = [](const ShearedVertex& p, const ShearedVertex& q) {
+    return productNoContract(p.x, q.y) - productNoContract(p.y, q.x);
+  };
+  const double eu = edge(c, b), ev = edge(a, c), ew = edge(b, a);
+  const double det = eu + ev + ew;
+  if (det == 0.0) return 0.0 / det;
+  return (productNoContract(eu, a.z) + productNoContract(ev, b.z) + productNoContract(ew, c.z)) / det;
 }
 
 /// Woop, Benthin & Wald's watertight ray/triangle test, with a filter: where
@@ -220,25 +264,40 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Ray& ray, co
   if (det == 0.0f) return false;
   const float tScaled = eu * az + ev * bz + ew * cz;
   const float inv = 1.0f / det;
-  const float hitT = tScaled * inv;
-  if (!(hitT > r.tMin && hitT < tFar)) return false;
+  float hitT = tScaled * inv;
+  if (!(hitT < tFar)) return false;
+  // pbrt-v4's bound on the rounding of t. A ray leaving a surface (a shadow
+  // or bounce ray, or one that starts on a triangle) has a true distance to
+  // that surface's plane of about zero, which the float sum above rounds to
+  // a tiny t of either sign: a hit or not by chance, and by a different
+  // chance under a looser box (the 8-wide layout's quantised boxes let such
+  // rays reach triangles the exact boxes of the 2-wide layout cull). Within
+  // the bound of tMin the side is decided again in double.
+  const float maxZ = maxf(maxf(std::fabs(az), std::fabs(bz)), std::fabs(cz));
+  const float maxX = maxf(maxf(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
+  const float maxY = maxf(maxf(std::fabs(ay), std::fabs(by)), std::fabs(cy));
+  const float deltaZ = gammaBound(3) * maxZ;
+  const float deltaX = gammaBound(5) * (maxX + maxZ);
+  const float deltaY = gammaBound(5) * (maxY + maxZ);
+  const float deltaE = 2.0f * (gammaBound(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+  const float maxE = maxf(maxf(std::fabs(eu), std::fabs(ev)), std::fabs(ew));
+  const float deltaT = 3.0f * (gammaBound(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * std::fabs(inv);
+  if (std::fabs(hitT - r.tMin) <= deltaT) {
+    const double exact = distanceInDouble(ray, r.kx, r.ky, r.kz, v0, v1, v2);
+    if (!(exact > double(r.tMin))) return false;
+    hitT = float(exact);
+    // A distance within half a float step above tMin rounds onto it: at tMin, so outside (tMin, tFar).
+    if (!(hitT > r.tMin && hitT < tFar)) return false;
+  } else if (!(hitT > r.tMin)) {
+    return false;
+  }
   if constexpr (RejectNearOrigin) {
-    // pbrt-v4's bound on the rounding of t: a ray that starts exactly on the
-    // triangle's plane (a shadow ray leaving an axis-aligned wall, whose
-    // error bound and so its origin offset are zero) has t = 0 exactly, but
-    // the sheared sum above rounds to a tiny t of either sign; such hits are
-    // the surface the ray leaves. Embree's test computes that t exactly for
-    // axis-aligned planes and misses them; the wavefront renderer turns this
-    // on so that its shadow rays agree (cuda/wavefront_view.h).
-    const float maxZ = maxf(maxf(std::fabs(az), std::fabs(bz)), std::fabs(cz));
-    const float maxX = maxf(maxf(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
-    const float maxY = maxf(maxf(std::fabs(ay), std::fabs(by)), std::fabs(cy));
-    const float deltaZ = gammaBound(3) * maxZ;
-    const float deltaX = gammaBound(5) * (maxX + maxZ);
-    const float deltaY = gammaBound(5) * (maxY + maxZ);
-    const float deltaE = 2.0f * (gammaBound(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
-    const float maxE = maxf(maxf(std::fabs(eu), std::fabs(ev)), std::fabs(ew));
-    const float deltaT = 3.0f * (gammaBound(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * std::fabs(inv);
+    // A ray that starts exactly on the triangle's plane (a shadow ray leaving
+    // an axis-aligned wall, whose error bound and so its origin offset are
+    // zero) has t = 0 exactly; such hits are the surface the ray leaves.
+    // Embree's test computes that t exactly for axis-aligned planes and
+    // misses them; the wavefront renderer turns this on so that its shadow
+    // rays agree (cuda/wavefront_view.h).
     if (hitT <= deltaT) return false;
   }
   t = hitT;

@@ -44,6 +44,42 @@ TEST(GpuBvh, SingleTriangleHitHasClosedFormDistanceAndBarycentrics) {
   EXPECT_EQ(misses[1].triangle, GpuHit::kNoHit);
 }
 
+/// triangleTest alone, without the boxes that would cull most such rays before it.
+bool triangleHit(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c, float& t) {
+  const detail::PreparedRay r = detail::prepare(ray);
+  float u, v;
+  return detail::triangleTest(r, ray, Float4{a.x, a.y, a.z, 0.0f}, Float4{b.x, b.y, b.z, 0.0f},
+                              Float4{c.x, c.y, c.z, 0.0f}, kInfinity, t, u, v);
+}
+
+TEST(GpuBvh, RayLeavingATrianglesPlaneMissesIt) {
+  // A ray from just above the Cornell box's floor (y = 1e-7), going up: its
+  // true distance to the plane y = 0 is negative, but the float sum rounds it
+  // to +8.8e-6 (the ray the 8-wide layout's looser boxes let reach the floor).
+  const Ray up{Vec3(434.204742f, 1.00000008e-07f, 368.608521f), 0.0f, Vec3(-0.271476686f, 0.174909338f, -0.946418047f)};
+  const Vec3 a(552.8f, 0, 0), b(0, 0, 559.2f), c(549.6f, 0, 559.2f);  // the floor's triangle under the origin
+  float t = 0.0f;
+  EXPECT_FALSE(triangleHit(up, a, b, c, t)) << "hit at t = " << t;
+  // The same ray reversed meets the floor at t = 1e-7 / 0.1749.
+  const Ray down{up.origin, 0.0f, -up.direction};
+  ASSERT_TRUE(triangleHit(down, a, b, c, t));
+  EXPECT_NEAR(t, 1.00000008e-07 / 0.174909338, 1e-12);
+}
+
+TEST(GpuBvh, RayInATrianglesPlaneMissesIt) {
+  // Along the edge v1 -> v2 (direction exactly v2 - v1, from before v1): in
+  // the plane, so the determinant is zero in exact arithmetic and Embree and
+  // exact arithmetic miss; the double edge functions were rounding noise that
+  // made a hit at v1 (found on a random soup of 1M triangles).
+  const Vec3 v0(-0.280633092f, 1.11753464f, -0.906395555f), v1(-0.134002239f, 1.37921154f, -0.0551753044f),
+      v2(-0.294486105f, 1.41602695f, -0.461619198f);
+  const Ray along{Vec3(-0.053760305f, 1.36080384f, 0.148046643f), 0.0f,
+                  Vec3(-0.160483867f, 0.0368154049f, -0.406443894f)};
+  ASSERT_EQ(along.direction, v2 - v1);
+  float t = 0.0f;
+  EXPECT_FALSE(triangleHit(along, v0, v1, v2, t)) << "hit at t = " << t;
+}
+
 TEST(GpuBvh, EmptyInputBuildsARootThatEveryRayMisses) {
   const GpuBvh bvh = build({});
   ASSERT_EQ(bvh.nodes.size(), 1u);

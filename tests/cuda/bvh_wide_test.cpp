@@ -18,6 +18,7 @@
 #include "cuda/ray_sets.h"
 #include "cuda/test_scenes.h"
 #include "embree_reference.h"
+#include "gpu_test_support.h"
 #include "engine/rng.h"
 
 namespace penumbra::cuda {
@@ -311,9 +312,11 @@ void expectSameAnswersAsBinary(const TriangleSoup& soup, const Camera& camera, c
       // difference is re-decided in double precision (cuda/exact_reference.h),
       // and none may be the wide layout's error. The closest hits are printed.
       HitComparison c = compareClosestHits(asReferenceHits(hb), hw);
-      arbitrateClosestHits(c, soup.vertices, b.rays, asReferenceHits(hb), hw);
+      // Every difference is arbitrated (no cap): on the Cornell box's shared
+      // edges of perpendicular walls they are many, and cheap to decide.
+      arbitrateClosestHits(c, soup.vertices, b.rays, asReferenceHits(hb), hw, b.rays.size());
       HitComparison a = compareOcclusion(anyBinary, anyWide);
-      arbitrateOcclusion(a, soup.vertices, b.rays, anyBinary, anyWide);
+      arbitrateOcclusion(a, soup.vertices, b.rays, anyBinary, anyWide, b.rays.size());
       EXPECT_EQ(a.candidateErrors + a.undecided, 0u) << "along edge, any hit: " << a.summary();
       std::printf("  along edge, merge %d: closest %s\n    any hit %s\n", mergeLeavesUpTo, c.summary().c_str(),
                   a.summary().c_str());
@@ -330,6 +333,13 @@ void expectSameAnswersAsBinary(const TriangleSoup& soup, const Camera& camera, c
 
 TEST(GpuWideBvhVsBinary, ClosedMesh) {
   const Scene scene = makeBumpySphereScene(100000);
+  for (int merge : kMergeVariants) expectSameAnswersAsBinary(flattenScene(scene), scene.camera, scene.bounds(), merge);
+}
+
+// Few triangles, so the merged collapse makes a root of mixed leaves and inner
+// children: the layout the device run found wrong (2 nodes of 6 children).
+TEST(GpuWideBvhVsBinary, CornellBox) {
+  const Scene scene = test::cornellBox();
   for (int merge : kMergeVariants) expectSameAnswersAsBinary(flattenScene(scene), scene.camera, scene.bounds(), merge);
 }
 
