@@ -190,8 +190,7 @@ struct ShadeNodes {
     const float side = h.frontFace ? 1.0f : -1.0f;
     node.flags = kNodeHit;
     if (h.frontFace && m.isEmissive()) node.flags |= kNodeEmits;
-    // raycast lights every hit with the material as it is; whitted only
-    // diffuse or glossy surfaces, with the checkerboard resolved.
+    // raycast lights every hit; whitted only diffuse or glossy surfaces.
     if (!whitted || m.hasDiffuse() || m.hasSpecular()) node.flags |= kNodeLit;
     node.weight = weight;
     node.emission = m.emission;
@@ -200,7 +199,7 @@ struct ShadeNodes {
     node.ng = side * h.ng;
     node.n = side * h.ns;
     node.wo = -glm::normalize(item.ray.direction);
-    node.diffuse = whitted ? m.diffuseAt(h.p, h.ng) : m.diffuse;
+    node.diffuse = m.diffuseAt(h.p, h.ng);  // the checkerboard resolved, as both CPU integrators do
     node.material = h.material;
     if (!whitted) return;
 

@@ -138,6 +138,11 @@ void expectMatchesCpu(const SceneCase& c) {
 }
 
 TEST(WavefrontHost, WhittedSceneMatchesCpu) { expectMatchesCpu({"whitted.json", nullptr, 96, 4}); }
+// Mirrors, glass and a checkerboard under an integrator that follows no
+// reflection (the GPU's raycast shaded the checkerboard's first colour only:
+// 28 dB in the device run's CLI comparison).
+TEST(WavefrontHost, WhittedSceneRaycastMatchesCpu) { expectMatchesCpu({"whitted.json", "raycast", 96, 4}); }
+TEST(WavefrontHost, CornellGlassRaycastMatchesCpu) { expectMatchesCpu({"cornell-glass.json", "raycast", 96, 4}); }
 TEST(WavefrontHost, CornellBoxRaycastMatchesCpu) { expectMatchesCpu({"cornell-box.json", "raycast", 64, 4}); }
 TEST(WavefrontHost, CornellBoxWhittedMatchesCpu) { expectMatchesCpu({"cornell-box.json", "whitted", 64, 4}); }
 TEST(WavefrontHost, CornellGlassMatchesCpu) { expectMatchesCpu({"cornell-glass.json", nullptr, 96, 4}); }
