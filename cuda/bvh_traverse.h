@@ -347,14 +347,16 @@ PN_HOST_DEVICE inline bool anyLane(bool condition) {
 /// (ray.tMin, ray.tMax). Returns whether anything was hit; hit is written
 /// either way (t = +inf, triangle = kNoHit on a miss). RejectNearOrigin: see triangleTest.
 ///
-/// Any-hit queries traverse speculatively (Aila & Laine 2009, section 3): a
-/// lane that reaches a leaf while others in its warp are still among inner
-/// nodes postpones it and walks on, so that the warp tests leaves together
-/// instead of idling half its lanes. That reorders the leaves, which changes
-/// nothing for an any-hit answer; a closest hit could name the other of two
-/// triangles at exactly one distance, and the host, whose "warp" is one ray,
-/// would then disagree with the kernel, so closest-hit queries do not.
-template <bool AnyHit, bool RejectNearOrigin = false, bool Speculative = AnyHit>
+/// Speculative (any-hit only): Aila & Laine's speculative traversal (2009,
+/// section 3): a lane that reaches a leaf while others in its warp are still
+/// among inner nodes postpones it and walks on, so that the warp tests leaves
+/// together instead of idling half its lanes. That reorders the leaves, which
+/// changes nothing for an any-hit answer; a closest hit could name the other
+/// of two triangles at exactly one distance, and the host, whose "warp" is
+/// one ray, would then disagree with the kernel, so closest-hit queries may
+/// not. Off by default: on an H100 it made shadow rays 4-13% slower on every
+/// scene of gpu_validate (bench/gpu.md); TraceScheduling::PersistentSpeculative times it.
+template <bool AnyHit, bool RejectNearOrigin = false, bool Speculative = false>
 PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray& ray,
                                        GpuHit& hit) {
   static_assert(AnyHit || !Speculative, "closest-hit traversal must visit leaves in the host's order");

@@ -58,7 +58,7 @@ struct TraceBatch {
       CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<Layout, true>,
                                                                kThreadsPerBlock, 0));
       CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-          &cappedPerSm, persistentTraceKernel<Layout, true, true, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
+          &cappedPerSm, persistentTraceKernel<Layout, true, false, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
     }
     persistentBlocks = std::max(1, sms * perSm);
     highOccupancyBlocks = std::max(1, sms * cappedPerSm);
@@ -92,12 +92,12 @@ struct TraceBatch {
         if (!contracted) return Error{"this node layout's kernels are built without FMA contraction only"};
         return contracted(query, nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut,
                           counter.data(), blocks);
-      case TraceScheduling::PersistentWithoutSpeculation:
-        if (any) args(persistentTraceKernel<Layout, true, false>);
+      case TraceScheduling::PersistentSpeculative:
+        if (any) args(persistentTraceKernel<Layout, true, true>);
         else args(persistentTraceKernel<Layout, false>);
         break;
       case TraceScheduling::PersistentHighOccupancy:
-        if (any) args(persistentTraceKernel<Layout, true, true, kHighOccupancyBlocks>);
+        if (any) args(persistentTraceKernel<Layout, true, false, kHighOccupancyBlocks>);
         else args(persistentTraceKernel<Layout, false, false, kHighOccupancyBlocks>);
         break;
       default:

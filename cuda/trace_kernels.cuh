@@ -43,7 +43,7 @@ __device__ inline Ray loadRay(const Ray* rays, int i) {
   return r;
 }
 
-template <class Layout, bool AnyHit, bool Speculative = AnyHit>
+template <class Layout, bool AnyHit, bool Speculative = false>
 __device__ inline void traceOne(const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays,
                                 int i, GpuHit* hits, std::uint8_t* occluded) {
   GpuHit hit;
@@ -73,7 +73,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const typename L
 /// 56-64 registers and 50% uncapped for the 2-wide kernels; 12 would spill 120
 /// bytes): more warps to hide the dependent node loads' latency, paid for in
 /// 20-76 bytes of spills (TraceScheduling::PersistentHighOccupancy).
-template <class Layout, bool AnyHit, bool Speculative = AnyHit, int MinBlocksPerSm = 1>
+template <class Layout, bool AnyHit, bool Speculative = false, int MinBlocksPerSm = 1>
 __global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(
     const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays, int count, GpuHit* hits,
     std::uint8_t* occluded, int* nextRay) {

@@ -20,9 +20,9 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 /// One ray per thread in a grid that covers the batch, or Aila & Laine's
 /// persistent threads: a grid that just fills the GPU, whose warps take 32
 /// rays at a time from a global atomic counter until the batch is done.
-/// Any-hit queries traverse speculatively (cuda/bvh_traverse.h). Two variants
-/// of the persistent kernels exist for measuring: PersistentWithoutSpeculation
-/// (any-hit without it), PersistentWithContraction (both queries built with
+/// Variants of the persistent kernels exist for measuring: PersistentSpeculative
+/// (any-hit queries traverse speculatively, cuda/bvh_traverse.h; the default
+/// does not, being faster on the H100), PersistentWithContraction (both queries built with
 /// FMA contraction, which the others are not: their answers then may name the
 /// other of two triangles at one distance than the host's traversal does) and
 /// PersistentHighOccupancy (registers capped for 62.5% occupancy instead of
@@ -30,7 +30,7 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 enum class TraceScheduling : std::uint8_t {
   OneRayPerThread,
   PersistentThreads,
-  PersistentWithoutSpeculation,
+  PersistentSpeculative,
   PersistentWithContraction,
   PersistentHighOccupancy,
 };

@@ -15,7 +15,7 @@ namespace penumbra::cuda {
 
 /// The closest hit of every ray, in TriangleSoup numbering (GpuHit::triangle).
 /// Scheduling: OneRayPerThread or PersistentThreads; the wide any-hit
-/// traversal does not speculate, so PersistentWithoutSpeculation is
+/// traversal does not speculate, so PersistentSpeculative is
 /// PersistentThreads; PersistentHighOccupancy caps the registers as for the 2-wide
 /// kernels; PersistentWithContraction is not built for this layout (an Error).
 Result<std::vector<GpuHit>> traceClosestWide(const GpuWideBvh& bvh, const std::vector<Ray>& rays,

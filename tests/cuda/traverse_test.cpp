@@ -67,7 +67,7 @@ void expectKernelsAgree(const Scene& scene) {
   hard.insert(hard.end(), grazing.begin(), grazing.end());
   const std::vector<GpuHit> host = traceClosestOnHost(bvh.value(), hard);
   for (TraceScheduling scheduling : {TraceScheduling::OneRayPerThread, TraceScheduling::PersistentThreads,
-                                     TraceScheduling::PersistentWithoutSpeculation}) {
+                                     TraceScheduling::PersistentSpeculative}) {
     const Result<std::vector<GpuHit>> gpu = traceClosest(bvh.value(), rays, scheduling);
     ASSERT_TRUE(gpu.ok()) << gpu.error().message;
     HitComparison c = compareClosestHits(reference, gpu.value());

@@ -192,7 +192,7 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
   const bool ok = sampled ? c.candidateErrors == 0
                           : (k == "grazing" ? c.candidateErrors + c.undecided == 0 : c.acceptable());
   allPassed = allPassed && ok;
-  double persistent = 0.0, simple = 0.0, plain = 0.0;
+  double persistent = 0.0, simple = 0.0, speculative = 0.0;
   if (timeIt) {
     TraceBenchOptions options;
     const Result<TraceTiming> p = timeTrace(bvh, rays, query, options);
@@ -201,10 +201,10 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
     if (p) persistent = p->mraysPerSecond();
     if (s) simple = s->mraysPerSecond();
     if (query == TraceQuery::Any) {
-      // What speculative any-hit traversal gains, in the same run.
-      options.scheduling = TraceScheduling::PersistentWithoutSpeculation;
+      // What speculative any-hit traversal would gain, in the same run.
+      options.scheduling = TraceScheduling::PersistentSpeculative;
       const Result<TraceTiming> n = timeTrace(bvh, rays, query, options);
-      if (n) plain = n->mraysPerSecond();
+      if (n) speculative = n->mraysPerSecond();
     }
   }
   const double bestGpu = std::max(persistent, simple);
@@ -213,9 +213,9 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
       100.0 * c.sameFraction(), c.ties, c.mismatches, c.referenceErrors, c.roundingTies, c.candidateErrors,
       c.undecided, ok ? "ok" : "FAIL", persistent, simple,
       reference.mraysPerSecond, reference.mraysPerSecond > 0 ? bestGpu / reference.mraysPerSecond : 0.0);
-  if (plain > 0.0)
-    row("%-12s %-14s persistent without speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, plain,
-        persistent / plain);
+  if (speculative > 0.0)
+    row("%-12s %-14s persistent with speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, speculative,
+        speculative / persistent);
   if (timeIt) occupancyRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
   if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
 }
