@@ -127,13 +127,6 @@ PN_HOST_DEVICE inline bool slabTest(const PreparedRay& r, float loX, float hiX, 
   return enter <= exit;
 }
 
-/// The three edge functions of a triangle and the sheared depths of its
-/// vertices, as the sign test and the distance need them.
-struct EdgeFunctions {
-  float eu, ev, ew;
-  float az, bz, cz;  // sz times each vertex's translated kz coordinate
-};
-
 PN_HOST_DEVICE inline double pickDouble(float x, float y, float z, int k) {
   return double(k == 0 ? x : (k == 1 ? y : z));
 }
@@ -152,52 +145,57 @@ PN_HOST_DEVICE inline ShearedVertex shearInDouble(const Ray& ray, int kx, int ky
           productNoContract(sz, tz)};
 }
 
-PN_HOST_DEVICE inline float edgeFunctionInDouble(const ShearedVertex& p, const ShearedVertex& q) {
-  return float(productNoContract(p.x, q.y) - productNoContract(p.y, q.x));
+/// n u / (1 - n u) for the unit roundoff u of Real (pbrt's gamma).
+template <typename Real>
+PN_HOST_DEVICE inline Real roundingGamma(int n) {
+  constexpr Real u = sizeof(Real) == sizeof(float) ? Real(5.9604644775390625e-8) : Real(1.1102230246251565e-16);
+  return Real(n) * u / (Real(1) - Real(n) * u);
 }
 
-/// The edge functions again, every step in double from the float inputs:
-/// translation exact, the shear's coefficients and the products rounded at
-/// 2^-53 instead of 2^-24. Each vertex is sheared by the same operations in
-/// every triangle that holds it and the products are not fused, so the edge
-/// function of a shared edge is still the exact negation of its neighbour's:
-/// the test stays watertight.
-/// A ray in the triangle's plane sees it as a segment: all three edge
-/// functions are zero in exact arithmetic and the triangle is missed, as a
-/// zero determinant is. In double they are rounding noise of random signs, a
-/// hit by chance, so where all three are within double rounding of zero
-/// (the bound of triangleTest's float filter at 2^-53) they are returned as zero.
-PN_HOST_DEVICE inline EdgeFunctions edgeFunctionsInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
-                                                          const Float4& v1, const Float4& v2) {
-  const Vec3& d = ray.direction;
-  const double dz = pickDouble(d.x, d.y, d.z, kz);
-  const double sx = pickDouble(d.x, d.y, d.z, kx) / dz, sy = pickDouble(d.x, d.y, d.z, ky) / dz, sz = 1.0 / dz;
-  const ShearedVertex a = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v0);
-  const ShearedVertex b = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v1);
-  const ShearedVertex c = shearInDouble(ray, kx, ky, kz, sx, sy, sz, v2);
-  EdgeFunctions e{edgeFunctionInDouble(c, b), edgeFunctionInDouble(a, c), edgeFunctionInDouble(b, a),
-                  float(a.z), float(b.z), float(c.z)};
-  const Vec3& o = ray.origin;
-  auto translatedSize = [&](const Float4& p) {
-    return fmax(fmax(fabs(double(p.x) - o.x), fabs(double(p.y) - o.y)), fabs(double(p.z) - o.z));
-  };
-  auto shearedSize = [](const ShearedVertex& p) { return fmax(fabs(p.x), fabs(p.y)); };
-  const double translated = fmax(fmax(translatedSize(v0), translatedSize(v1)), translatedSize(v2));
-  const double sheared = fmax(fmax(shearedSize(a), shearedSize(b)), shearedSize(c));
-  constexpr double kUnit = 1.1102230246251565e-16;  // 2^-53
-  const double coordinateError = 6.0 * kUnit * translated;
-  const double bound = 2.0 * (4.0 * sheared * coordinateError + 2.0 * coordinateError * coordinateError +
-                              4.0 * kUnit * sheared * sheared);
-  if (fmax(fmax(fabs(double(e.eu)), fabs(double(e.ev))), fabs(double(e.ew))) <= bound) e.eu = e.ev = e.ew = 0.0f;
-  return e;
+/// A bound on the rounding of an edge function x1 y2 - y1 x2 over sheared
+/// coordinates of size <= `sheared`, from translated coordinates of size <=
+/// `translated`, in Real arithmetic with unit roundoff u: a sheared
+/// coordinate (translation, the rounded shear coefficient |s| <= 1, its
+/// product, the subtraction) is off by at most 6 u T, the edge function then
+/// by 4 M (6 u T) + 2 (6 u T)^2 from its inputs and 4 u M^2 from its own
+/// three roundings. Doubled, for the second-order terms.
+template <typename Real>
+PN_HOST_DEVICE inline Real edgeFunctionErrorBound(Real translated, Real sheared) {
+  const Real u = roundingGamma<Real>(1);
+  const Real coordinateError = Real(6) * u * translated;
+  return Real(2) * (Real(4) * sheared * coordinateError + Real(2) * coordinateError * coordinateError +
+                    Real(4) * u * sheared * sheared);
 }
 
-/// The distance to the plane of (v0, v1, v2) along the ray, every step in
-/// double from the float inputs (shearInDouble's vertices, unrounded edge
-/// functions), for a float distance too close to tMin for its side to be
-/// certain. NaN for a ray in the triangle's plane (zero determinant).
-PN_HOST_DEVICE inline double distanceInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
-                                              const Float4& v1, const Float4& v2) {
+/// pbrt-v4's bound on the rounding of t = (eu az + ev bz + ew cz) / det
+/// (Physically Based Rendering, 4th ed., section 6.8.4), from the largest
+/// sheared coordinates, the largest edge function and |1 / det|.
+template <typename Real>
+PN_HOST_DEVICE inline Real distanceErrorBound(Real maxX, Real maxY, Real maxZ, Real maxE, Real absInverseDet) {
+  const Real deltaZ = roundingGamma<Real>(3) * maxZ;
+  const Real deltaX = roundingGamma<Real>(5) * (maxX + maxZ);
+  const Real deltaY = roundingGamma<Real>(5) * (maxY + maxZ);
+  const Real deltaE = Real(2) * (roundingGamma<Real>(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+  return Real(3) * (roundingGamma<Real>(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * absInverseDet;
+}
+
+/// triangleTest's decision again, every step in double from the float
+/// inputs: translation exact, the shear's coefficients and the products
+/// rounded at 2^-53 instead of 2^-24. Each vertex is sheared by the same
+/// operations in every triangle that holds it and the products are not
+/// fused, so the edge function of a shared edge is still the exact negation
+/// of its neighbour's: the test stays watertight. A ray in the triangle's
+/// plane sees it as a segment, all three edge functions zero in exact
+/// arithmetic and the triangle missed; in double they are noise of random
+/// signs, so where all three lie within double rounding of zero it is a miss.
+/// `translated` and `sheared` are the float test's sizes for the bound: the
+/// doubles differ from them by float rounding, which the factor 2 covers
+/// (and passing them keeps the double path's registers to what the float
+/// test already holds).
+template <bool RejectNearOrigin>
+PN_HOST_DEVICE inline bool triangleTestInDouble(const Ray& ray, int kx, int ky, int kz, const Float4& v0,
+                                                const Float4& v1, const Float4& v2, float translated, float sheared,
+                                                float tFar, float& t, float& u, float& v) {
   const Vec3& d = ray.direction;
   const double dz = pickDouble(d.x, d.y, d.z, kz);
   const double sx = pickDouble(d.x, d.y, d.z, kx) / dz, sy = pickDouble(d.x, d.y, d.z, ky) / dz, sz = 1.0 / dz;
@@ -208,18 +206,41 @@ PN_HOST_DEVICE inline double distanceInDouble(const Ray& ray, int kx, int ky, in
     return productNoContract(p.x, q.y) - productNoContract(p.y, q.x);
   };
   const double eu = edge(c, b), ev = edge(a, c), ew = edge(b, a);
+  if ((eu < 0.0 || ev < 0.0 || ew < 0.0) && (eu > 0.0 || ev > 0.0 || ew > 0.0)) return false;
+  const double maxE = fmax(fmax(fabs(eu), fabs(ev)), fabs(ew));
+  if (maxE <= 2.0 * edgeFunctionErrorBound(double(translated), double(sheared))) return false;  // in the plane
   const double det = eu + ev + ew;
-  if (det == 0.0) return 0.0 / det;
-  return (productNoContract(eu, a.z) + productNoContract(ev, b.z) + productNoContract(ew, c.z)) / det;
+  const double inv = 1.0 / det;
+  const double hitT =
+      (productNoContract(eu, a.z) + productNoContract(ev, b.z) + productNoContract(ew, c.z)) * inv;
+  if (!(hitT > double(ray.tMin) && hitT < double(tFar))) return false;
+  if constexpr (RejectNearOrigin) {
+    const double maxX = fmax(fmax(fabs(a.x), fabs(b.x)), fabs(c.x));
+    const double maxY = fmax(fmax(fabs(a.y), fabs(b.y)), fabs(c.y));
+    const double maxZ = fmax(fmax(fabs(a.z), fabs(b.z)), fabs(c.z));
+    if (hitT <= distanceErrorBound(maxX, maxY, maxZ, maxE, fabs(inv))) return false;
+  }
+  // A distance within half a float step above tMin rounds onto it: at tMin, so outside (tMin, tFar).
+  t = float(hitT);
+  if (!(t > ray.tMin && t < tFar)) return false;
+  u = float(ev * inv);
+  v = float(ew * inv);
+  return true;
 }
 
 /// Woop, Benthin & Wald's watertight ray/triangle test, with a filter: where
-/// an edge function is too close to zero for its float sign to be certain
-/// (the ray passes within rounding of an edge or a vertex), the triangle is
-/// decided again in double (edgeFunctionsInDouble), so that edge and vertex
-/// rays get the answer exact arithmetic gives for these float inputs rather
-/// than whichever way the shear happened to round. On a hit in (tMin, tFar)
-/// sets t, u, v. `ray` is the ray `r` was prepared from.
+/// float rounding cannot decide, the triangle is decided again in double
+/// (triangleTestInDouble), so that such rays get the answer exact arithmetic
+/// gives for these float inputs rather than whichever way the shear happened
+/// to round. Two places need it: an edge function too close to zero for its
+/// sign to be certain (the ray passes within rounding of an edge or a
+/// vertex), and a distance too close to tMin for its side to be certain (a
+/// ray leaving a surface: the true distance to that surface's plane is about
+/// zero, which the float sum rounds to a tiny t of either sign, a hit or not
+/// by chance, and by a different chance under a looser box). The double path
+/// is one call site, entered once the float values are dead, so it costs the
+/// common path no registers beyond what the float test holds. On a hit in
+/// (tMin, tFar) sets t, u, v. `ray` is the ray `r` was prepared from.
 /// With RejectNearOrigin, hits within pbrt-v4's rounding bound of t = 0 are
 /// misses (see below); off by default, so the test matches Embree's raw
 /// behaviour that the validation compares against.
@@ -233,77 +254,46 @@ PN_HOST_DEVICE inline bool triangleTest(const PreparedRay& r, const Ray& ray, co
   const float ax = pick(a0, a1, a2, r.kx) - r.sx * akz, ay = pick(a0, a1, a2, r.ky) - r.sy * akz;
   const float bx = pick(b0, b1, b2, r.kx) - r.sx * bkz, by = pick(b0, b1, b2, r.ky) - r.sy * bkz;
   const float cx = pick(c0, c1, c2, r.kx) - r.sx * ckz, cy = pick(c0, c1, c2, r.ky) - r.sy * ckz;
-  float eu = productNoContract(cx, by) - productNoContract(cy, bx);
-  float ev = productNoContract(ax, cy) - productNoContract(ay, cx);
-  float ew = productNoContract(bx, ay) - productNoContract(by, ax);
-  float az = r.sz * akz, bz = r.sz * bkz, cz = r.sz * ckz;
-  {
-    // A bound on each edge function's error. With u = 2^-24 and T the largest
-    // translated coordinate, a sheared coordinate (translation, the rounded
-    // shear coefficient |s| <= 1, its product, the subtraction) is off by at
-    // most 6 u T; an edge function x1 y2 - y1 x2 over sheared coordinates of
-    // size <= M is then off by 4 M (6 u T) + 2 (6 u T)^2 from its inputs and
-    // 4 u M^2 from its own three roundings. Doubled, for the second-order terms.
-    const float translated = maxf(maxf(maxf(std::fabs(a0), std::fabs(a1)), maxf(std::fabs(a2), std::fabs(b0))),
-                                  maxf(maxf(std::fabs(b1), std::fabs(b2)),
-                                       maxf(maxf(std::fabs(c0), std::fabs(c1)), std::fabs(c2))));
-    const float sheared = maxf(maxf(maxf(std::fabs(ax), std::fabs(ay)), maxf(std::fabs(bx), std::fabs(by))),
-                               maxf(std::fabs(cx), std::fabs(cy)));
-    constexpr float kUnit = 5.9604645e-8f;  // 2^-24
-    const float coordinateError = 6.0f * kUnit * translated;
-    const float bound =
-        2.0f * (4.0f * sheared * coordinateError + 2.0f * coordinateError * coordinateError +
-                4.0f * kUnit * sheared * sheared);
-    if (minf(minf(std::fabs(eu), std::fabs(ev)), std::fabs(ew)) <= bound) {
-      const EdgeFunctions e = edgeFunctionsInDouble(ray, r.kx, r.ky, r.kz, v0, v1, v2);
-      eu = e.eu, ev = e.ev, ew = e.ew, az = e.az, bz = e.bz, cz = e.cz;
-    }
-  }
-  if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
-  const float det = eu + ev + ew;
-  if (det == 0.0f) return false;
-  const float tScaled = eu * az + ev * bz + ew * cz;
-  const float inv = 1.0f / det;
-  float hitT = tScaled * inv;
-  if (!(hitT < tFar)) return false;
-  // pbrt-v4's bound on the rounding of t. A ray leaving a surface (a shadow
-  // or bounce ray, or one that starts on a triangle) has a true distance to
-  // that surface's plane of about zero, which the float sum above rounds to
-  // a tiny t of either sign: a hit or not by chance, and by a different
-  // chance under a looser box (the 8-wide layout's quantised boxes let such
-  // rays reach triangles the exact boxes of the 2-wide layout cull). Within
-  // the bound of tMin the side is decided again in double.
-  const float maxZ = maxf(maxf(std::fabs(az), std::fabs(bz)), std::fabs(cz));
+  const float eu = productNoContract(cx, by) - productNoContract(cy, bx);
+  const float ev = productNoContract(ax, cy) - productNoContract(ay, cx);
+  const float ew = productNoContract(bx, ay) - productNoContract(by, ax);
+  const float translated = maxf(maxf(maxf(std::fabs(a0), std::fabs(a1)), maxf(std::fabs(a2), std::fabs(b0))),
+                                maxf(maxf(std::fabs(b1), std::fabs(b2)),
+                                     maxf(maxf(std::fabs(c0), std::fabs(c1)), std::fabs(c2))));
   const float maxX = maxf(maxf(std::fabs(ax), std::fabs(bx)), std::fabs(cx));
   const float maxY = maxf(maxf(std::fabs(ay), std::fabs(by)), std::fabs(cy));
-  const float deltaZ = gammaBound(3) * maxZ;
-  const float deltaX = gammaBound(5) * (maxX + maxZ);
-  const float deltaY = gammaBound(5) * (maxY + maxZ);
-  const float deltaE = 2.0f * (gammaBound(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
-  const float maxE = maxf(maxf(std::fabs(eu), std::fabs(ev)), std::fabs(ew));
-  const float deltaT = 3.0f * (gammaBound(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * std::fabs(inv);
-  if (std::fabs(hitT - r.tMin) <= deltaT) {
-    const double exact = distanceInDouble(ray, r.kx, r.ky, r.kz, v0, v1, v2);
-    if (!(exact > double(r.tMin))) return false;
-    hitT = float(exact);
-    // A distance within half a float step above tMin rounds onto it: at tMin, so outside (tMin, tFar).
-    if (!(hitT > r.tMin && hitT < tFar)) return false;
-  } else if (!(hitT > r.tMin)) {
-    return false;
+  const float sheared = maxf(maxX, maxY);
+  if (minf(minf(std::fabs(eu), std::fabs(ev)), std::fabs(ew)) > edgeFunctionErrorBound(translated, sheared)) {
+    // Every sign certain.
+    if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
+    const float det = eu + ev + ew;
+    const float az = r.sz * akz, bz = r.sz * bkz, cz = r.sz * ckz;
+    const float inv = 1.0f / det;
+    const float hitT = (eu * az + ev * bz + ew * cz) * inv;
+    if (!(hitT < tFar)) return false;
+    const float maxZ = maxf(maxf(std::fabs(az), std::fabs(bz)), std::fabs(cz));
+    const float maxE = maxf(maxf(std::fabs(eu), std::fabs(ev)), std::fabs(ew));
+    const float deltaT = distanceErrorBound(maxX, maxY, maxZ, maxE, std::fabs(inv));
+    if (std::fabs(hitT - r.tMin) > deltaT) {
+      // The side of tMin certain too.
+      if (!(hitT > r.tMin)) return false;
+      // A ray that starts exactly on the triangle's plane (a shadow ray
+      // leaving an axis-aligned wall, whose error bound and so its origin
+      // offset are zero) has t = 0 exactly; such hits are the surface the
+      // ray leaves. Embree's test computes that t exactly for axis-aligned
+      // planes and misses them; the wavefront renderer turns this on so
+      // that its shadow rays agree (cuda/wavefront_view.h). Only a negative
+      // tMin gets here with such a hit.
+      if constexpr (RejectNearOrigin) {
+        if (hitT <= deltaT) return false;
+      }
+      t = hitT;
+      u = ev * inv;
+      v = ew * inv;
+      return true;
+    }
   }
-  if constexpr (RejectNearOrigin) {
-    // A ray that starts exactly on the triangle's plane (a shadow ray leaving
-    // an axis-aligned wall, whose error bound and so its origin offset are
-    // zero) has t = 0 exactly; such hits are the surface the ray leaves.
-    // Embree's test computes that t exactly for axis-aligned planes and
-    // misses them; the wavefront renderer turns this on so that its shadow
-    // rays agree (cuda/wavefront_view.h).
-    if (hitT <= deltaT) return false;
-  }
-  t = hitT;
-  u = ev * inv;
-  v = ew * inv;
-  return true;
+  return triangleTestInDouble<RejectNearOrigin>(ray, r.kx, r.ky, r.kz, v0, v1, v2, translated, sheared, tFar, t, u, v);
 }
 
 }  // namespace detail

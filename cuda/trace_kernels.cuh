@@ -68,12 +68,16 @@ __global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const typename L
   if (i < count) traceOne<Layout, AnyHit>(nodes, triangles, rays, i, hits, occluded);
 }
 
-/// With MinBlocksPerSm > 1, ptxas caps the registers so that that many blocks
-/// fit on one multiprocessor (10: at most 48 registers, 62.5% occupancy, against
-/// 56-64 registers and 50% uncapped for the 2-wide kernels; 12 would spill 120
-/// bytes): more warps to hide the dependent node loads' latency, paid for in
-/// 20-76 bytes of spills (TraceScheduling::PersistentHighOccupancy).
-template <class Layout, bool AnyHit, bool Speculative = false, int MinBlocksPerSm = 1>
+/// ptxas caps the registers so that MinBlocksPerSm blocks fit on one
+/// multiprocessor. 8 (the default): at most 64 registers, 50% occupancy, which
+/// the 2-wide kernels reach without spills (59-60 registers; uncapped, ptxas
+/// spends 70 on the closest-hit kernel for nothing) and the 8-wide ones with 4
+/// bytes. 10: at most 48 registers, 62.5% occupancy, more warps to hide the
+/// dependent node loads' latency, paid for in spills
+/// (TraceScheduling::PersistentHighOccupancy; slower on the H100, bench/gpu.md).
+inline constexpr int kDefaultBlocksPerSm = 8;
+
+template <class Layout, bool AnyHit, bool Speculative = false, int MinBlocksPerSm = kDefaultBlocksPerSm>
 __global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(
     const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays, int count, GpuHit* hits,
     std::uint8_t* occluded, int* nextRay) {
