@@ -313,6 +313,31 @@ void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup,
       mrays[1], mrays[2]);
 }
 
+/// The shadow and diffuse sets with several rays per primary hit, each pass
+/// with its own random targets or directions, the passes one after another
+/// (pass 0 is the table's set). The 1920 x 1080 image's 478k hits on the 1M
+/// sphere give 1.8 rays per thread an H100 holds at once (132 SMs x 2048):
+/// too few to fill it, so the slowest rays of each warp set the time. A
+/// renderer's batch of light samples or bounces is several times that.
+void batchSizeRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree,
+                  const GpuBvh& bvh, int width, int height) {
+  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
+  const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
+  for (int perHit : {1, 4, 16}) {
+    std::vector<Ray> shadow, diffuse;
+    for (int pass = 0; pass < perHit; ++pass) {
+      const std::vector<Ray> s = shadowRays(soup, primary, reference.hits, scene.bounds(), 2 + 100 * pass);
+      const std::vector<Ray> d = diffuseRays(soup, primary, reference.hits, 3 + 100 * pass);
+      shadow.insert(shadow.end(), s.begin(), s.end());
+      diffuse.insert(diffuse.end(), d.begin(), d.end());
+    }
+    const Result<TraceTiming> ts = timeTrace(bvh, shadow, TraceQuery::Any);
+    const Result<TraceTiming> td = timeTrace(bvh, diffuse, TraceQuery::Closest);
+    row("%-12s %2d rays per hit, one batch | shadow %8zu rays %7.1f Mr/s | diffuse %8zu rays %7.1f Mr/s", name, perHit,
+        shadow.size(), ts ? ts->mraysPerSecond() : 0.0, diffuse.size(), td ? td->mraysPerSecond() : 0.0);
+  }
+}
+
 /// The builder's two knobs against the three ray kinds on one scene: which
 /// leaf size and traversal cost the kernels like (answers are not compared
 /// here; any valid BVH gives the same hits).
@@ -337,7 +362,10 @@ void bvhVariants(const char* name, const Scene& scene, int width, int height) {
     const BvhBuildOptions defaults;
     if (leaf == defaults.maxLeafTriangles && cost == defaults.traversalCost) defaultBvh = std::move(bvh.value());
   }
-  if (defaultBvh) rayOrderRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
+  if (defaultBvh) {
+    rayOrderRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
+    batchSizeRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
+  }
 }
 
 /// Every precision on one random system: a full solve against the double
