@@ -145,13 +145,6 @@ PN_HOST_DEVICE inline ShearedVertex shearInDouble(const Ray& ray, int kx, int ky
           productNoContract(sz, tz)};
 }
 
-/// n u / (1 - n u) for the unit roundoff u of Real (pbrt's gamma).
-template <typename Real>
-PN_HOST_DEVICE inline Real roundingGamma(int n) {
-  constexpr Real u = sizeof(Real) == sizeof(float) ? Real(5.9604644775390625e-8) : Real(1.1102230246251565e-16);
-  return Real(n) * u / (Real(1) - Real(n) * u);
-}
-
 /// A bound on the rounding of an edge function x1 y2 - y1 x2 over sheared
 /// coordinates of size <= `sheared`, from translated coordinates of size <=
 /// `translated`, in Real arithmetic with unit roundoff u: a sheared
@@ -161,7 +154,7 @@ PN_HOST_DEVICE inline Real roundingGamma(int n) {
 /// three roundings. Doubled, for the second-order terms.
 template <typename Real>
 PN_HOST_DEVICE inline Real edgeFunctionErrorBound(Real translated, Real sheared) {
-  const Real u = roundingGamma<Real>(1);
+  const Real u = gammaBound<Real>(1);
   const Real coordinateError = Real(6) * u * translated;
   return Real(2) * (Real(4) * sheared * coordinateError + Real(2) * coordinateError * coordinateError +
                     Real(4) * u * sheared * sheared);
@@ -172,11 +165,11 @@ PN_HOST_DEVICE inline Real edgeFunctionErrorBound(Real translated, Real sheared)
 /// sheared coordinates, the largest edge function and |1 / det|.
 template <typename Real>
 PN_HOST_DEVICE inline Real distanceErrorBound(Real maxX, Real maxY, Real maxZ, Real maxE, Real absInverseDet) {
-  const Real deltaZ = roundingGamma<Real>(3) * maxZ;
-  const Real deltaX = roundingGamma<Real>(5) * (maxX + maxZ);
-  const Real deltaY = roundingGamma<Real>(5) * (maxY + maxZ);
-  const Real deltaE = Real(2) * (roundingGamma<Real>(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
-  return Real(3) * (roundingGamma<Real>(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * absInverseDet;
+  const Real deltaZ = gammaBound<Real>(3) * maxZ;
+  const Real deltaX = gammaBound<Real>(5) * (maxX + maxZ);
+  const Real deltaY = gammaBound<Real>(5) * (maxY + maxZ);
+  const Real deltaE = Real(2) * (gammaBound<Real>(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+  return Real(3) * (gammaBound<Real>(3) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * absInverseDet;
 }
 
 /// triangleTest's decision again, every step in double from the float

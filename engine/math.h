@@ -46,10 +46,11 @@ PN_HOST_DEVICE inline void orthonormalBasis(const Vec3& n, Vec3& tangent, Vec3& 
   bitangent = Vec3(b, sign + n.y * n.y * a, -n.y);
 }
 
-/// The error bound of a product of n float roundings (pbrt's gamma_n).
-PN_HOST_DEVICE inline constexpr float gammaBound(int n) {
-  constexpr float halfUlp = std::numeric_limits<float>::epsilon() * 0.5f;
-  return (n * halfUlp) / (1 - n * halfUlp);
+/// The error bound of a product of n roundings in Real (pbrt's gamma_n): n u / (1 - n u).
+template <typename Real = float>
+PN_HOST_DEVICE inline constexpr Real gammaBound(int n) {
+  constexpr Real halfUlp = std::numeric_limits<Real>::epsilon() * Real(0.5);
+  return (Real(n) * halfUlp) / (Real(1) - Real(n) * halfUlp);
 }
 
 }  // namespace penumbra
