@@ -83,17 +83,21 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
 /// rays from where Embree's primary hits landed (cuda/ray_sets.h).
 struct RayKinds {
   std::vector<Ray> primary, shadow, diffuse;
+  std::vector<ReferenceHit> primaryHits;  // Embree's, which the shadow and diffuse rays start from
   static constexpr const char* kNames[3] = {"primary", "shadow", "diffuse"};
   static constexpr TraceQuery kQueries[3] = {TraceQuery::Closest, TraceQuery::Any, TraceQuery::Closest};
   const std::vector<Ray>& operator[](int k) const { return k == 0 ? primary : (k == 1 ? shadow : diffuse); }
 };
 
+constexpr std::uint64_t kShadowSeed = 2, kDiffuseSeed = 3;
+
 RayKinds rayKinds(const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree, std::vector<Ray> primary) {
   const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
   RayKinds kinds;
-  kinds.shadow = shadowRays(soup, primary, reference.hits, scene.bounds(), 2);
-  kinds.diffuse = diffuseRays(soup, primary, reference.hits, 3);
+  kinds.shadow = shadowRays(soup, primary, reference.hits, scene.bounds(), kShadowSeed);
+  kinds.diffuse = diffuseRays(soup, primary, reference.hits, kDiffuseSeed);
   kinds.primary = std::move(primary);
+  kinds.primaryHits = reference.hits;
   return kinds;
 }
 
@@ -319,15 +323,14 @@ void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup,
 /// sphere give 1.8 rays per thread an H100 holds at once (132 SMs x 2048):
 /// too few to fill it, so the slowest rays of each warp set the time. A
 /// renderer's batch of light samples or bounces is several times that.
-void batchSizeRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree,
-                  const GpuBvh& bvh, int width, int height) {
-  const std::vector<Ray> primary = primaryRays(scene.camera, width, height);
-  const EmbreeRun reference = traceEmbree(embree, soup, primary, TraceQuery::Closest);
+void batchSizeRow(const char* name, const Scene& scene, const TriangleSoup& soup, const RayKinds& kinds,
+                  const GpuBvh& bvh) {
   for (int perHit : {1, 4, 16}) {
-    std::vector<Ray> shadow, diffuse;
-    for (int pass = 0; pass < perHit; ++pass) {
-      const std::vector<Ray> s = shadowRays(soup, primary, reference.hits, scene.bounds(), 2 + 100 * pass);
-      const std::vector<Ray> d = diffuseRays(soup, primary, reference.hits, 3 + 100 * pass);
+    std::vector<Ray> shadow = kinds.shadow, diffuse = kinds.diffuse;
+    for (int pass = 1; pass < perHit; ++pass) {
+      const std::vector<Ray> s =
+          shadowRays(soup, kinds.primary, kinds.primaryHits, scene.bounds(), kShadowSeed + 100 * pass);
+      const std::vector<Ray> d = diffuseRays(soup, kinds.primary, kinds.primaryHits, kDiffuseSeed + 100 * pass);
       shadow.insert(shadow.end(), s.begin(), s.end());
       diffuse.insert(diffuse.end(), d.begin(), d.end());
     }
@@ -364,7 +367,7 @@ void bvhVariants(const char* name, const Scene& scene, int width, int height) {
   }
   if (defaultBvh) {
     rayOrderRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
-    batchSizeRow(name, scene, soup, *embree.value(), *defaultBvh, width, height);
+    batchSizeRow(name, scene, soup, kinds, *defaultBvh);
   }
 }
 
