@@ -10,14 +10,11 @@
 #include "cuda/ray_sets.h"
 #include "cuda/test_scenes.h"
 #include "embree_reference.h"
+#include "gpu_test_support.h"
 #include "engine/rng.h"
 
 namespace penumbra::cuda {
 namespace {
-
-#define SKIP_WITHOUT_CUDA_DEVICE()                                                          \
-  if (deviceCount() == 0) GTEST_SKIP() << "no CUDA device: " << deviceDescription(0)      \
-                                       << "; the device tests run on a machine with a GPU"
 
 TEST(TraceKernels, NoDeviceIsAnErrorNotACrash) {
   if (deviceCount() > 0) GTEST_SKIP() << "a device is present: " << deviceDescription(0);
@@ -31,21 +28,9 @@ TEST(TraceKernels, SingleTriangleClosedForm) {
   SKIP_WITHOUT_CUDA_DEVICE();
   const Result<GpuBvh> bvh = buildGpuBvh({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)});
   ASSERT_TRUE(bvh.ok());
-  const std::vector<Ray> rays = {Ray{Vec3(0.25f, 0.5f, 2.0f), 0.0f, Vec3(0, 0, -1)},
-                                 Ray{Vec3(0.6f, 0.6f, 2.0f), 0.0f, Vec3(0, 0, -1)}};
-  for (TraceScheduling scheduling : {TraceScheduling::OneRayPerThread, TraceScheduling::PersistentThreads}) {
-    const Result<std::vector<GpuHit>> hits = traceClosest(bvh.value(), rays, scheduling);
-    ASSERT_TRUE(hits.ok()) << hits.error().message;
-    EXPECT_EQ(hits.value()[0].triangle, 0u);
-    EXPECT_FLOAT_EQ(hits.value()[0].t, 2.0f);
-    EXPECT_FLOAT_EQ(hits.value()[0].u, 0.25f);
-    EXPECT_FLOAT_EQ(hits.value()[0].v, 0.5f);
-    EXPECT_EQ(hits.value()[1].triangle, GpuHit::kNoHit);
-    const Result<std::vector<std::uint8_t>> any = traceAny(bvh.value(), rays, scheduling);
-    ASSERT_TRUE(any.ok()) << any.error().message;
-    EXPECT_EQ(any.value()[0], 1);
-    EXPECT_EQ(any.value()[1], 0);
-  }
+  test::expectSingleTriangleClosedForm(
+      [&](const std::vector<Ray>& rays, TraceScheduling s) { return traceClosest(bvh.value(), rays, s); },
+      [&](const std::vector<Ray>& rays, TraceScheduling s) { return traceAny(bvh.value(), rays, s); });
 }
 
 void expectKernelsAgree(const Scene& scene) {

@@ -35,21 +35,10 @@ TEST(TraceWideKernels, NoDeviceIsAnErrorNotACrash) {
 TEST(TraceWideKernels, SingleTriangleClosedForm) {
   SKIP_WITHOUT_CUDA_DEVICE();
   const GpuWideBvh wide = buildWideFor({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)});
-  const std::vector<Ray> rays = {Ray{Vec3(0.25f, 0.5f, 2.0f), 0.0f, Vec3(0, 0, -1)},
-                                 Ray{Vec3(0.6f, 0.6f, 2.0f), 0.0f, Vec3(0, 0, -1)}};
-  for (TraceScheduling scheduling : {TraceScheduling::OneRayPerThread, TraceScheduling::PersistentThreads}) {
-    const Result<std::vector<GpuHit>> hits = traceClosestWide(wide, rays, scheduling);
-    ASSERT_TRUE(hits.ok()) << hits.error().message;
-    EXPECT_EQ(hits.value()[0].triangle, 0u);
-    EXPECT_FLOAT_EQ(hits.value()[0].t, 2.0f);
-    EXPECT_FLOAT_EQ(hits.value()[0].u, 0.25f);
-    EXPECT_FLOAT_EQ(hits.value()[0].v, 0.5f);
-    EXPECT_EQ(hits.value()[1].triangle, GpuHit::kNoHit);
-    const Result<std::vector<std::uint8_t>> any = traceAnyWide(wide, rays, scheduling);
-    ASSERT_TRUE(any.ok()) << any.error().message;
-    EXPECT_EQ(any.value()[0], 1);
-    EXPECT_EQ(any.value()[1], 0);
-  }
+  test::expectSingleTriangleClosedForm(
+      [&](const std::vector<Ray>& rays, TraceScheduling s) { return traceClosestWide(wide, rays, s); },
+      [&](const std::vector<Ray>& rays, TraceScheduling s) { return traceAnyWide(wide, rays, s); });
+  const std::vector<Ray> rays = {Ray{Vec3(0.25f, 0.5f, 2.0f), 0.0f, Vec3(0, 0, -1)}};
   EXPECT_FALSE(traceClosestWide(wide, rays, TraceScheduling::PersistentWithContraction).ok());
 }
 
