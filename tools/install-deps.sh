@@ -9,6 +9,7 @@ packages=(
   libtbb-dev           # task parallelism (tiles, form factors)
   libglm-dev           # vector/matrix math, also in CUDA kernels
   libopenimageio-dev   # image output and input (.exr .jpg .hdr, PNG input, textures)
+  openimageio-tools    # its CMake package names /usr/bin/iconvert and friends; configure fails without them
   libpng-dev           # PNG output without loading OpenImageIO
   nlohmann-json3-dev   # scene files and --stats JSON
   libcli11-dev         # command-line parsing
