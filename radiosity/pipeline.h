@@ -70,7 +70,7 @@ struct EnergyBalance {
 };
 EnergyBalance energyBalance(const RadiositySystem& system, const FormFactorMatrix& f, std::span<const DVec3> b);
 
-/// The CSV files of the CLI contract (design.md), header row first.
+/// The CSV files of the CLI contract (docs/outputs.md), header row first.
 std::string patchesCsv(const RadiosityMesh& mesh, const RadiositySystem& system, std::span<const DVec3> b);
 std::string matrixCsv(const FormFactorMatrix& f);
 std::string reportCsv(const Solution& solution);
