@@ -133,6 +133,25 @@ Status writeFileAtomically(const fs::path& target, const std::function<Status(co
   return {};
 }
 
+Status prepareAtomicTarget(const fs::path& target) {
+  std::error_code ec;
+  if (target.empty()) return Error{"an output file name is empty"};
+  if (fs::is_directory(target, ec)) return cannotWrite(target, "it is a folder; give a file name");
+  const fs::path folder = folderOf(target);
+  if (!fs::exists(folder, ec)) {
+    fs::create_directories(folder, ec);
+    if (ec)
+      return cannotWrite(target, fmt::format("its folder '{}' does not exist and cannot be made ({})", folder.string(),
+                                             ec.message()));
+  } else if (!fs::is_directory(folder, ec)) {
+    return cannotWrite(target, fmt::format("'{}' is not a folder", folder.string()));
+  }
+  Result<fs::path> probe = createTemporary(target);
+  if (!probe) return probe.error();
+  fs::remove(probe.value(), ec);
+  return {};
+}
+
 Status writeBytesAtomically(const fs::path& target, std::span<const unsigned char> bytes) {
   return writeFileAtomically(target, [bytes](const fs::path& tempPath) -> Status {
     std::FILE* file = std::fopen(tempPath.c_str(), "wb");

@@ -21,6 +21,12 @@ namespace penumbra {
 Status writeFileAtomically(const std::filesystem::path& target,
                            const std::function<Status(const std::filesystem::path& tempPath)>& writer);
 
+/// What writeFileAtomically will need, checked before the work that makes
+/// the content: the folder exists (it is made, with its parents, when it does
+/// not), takes new files (a temporary is created there and removed), and
+/// `target` itself is not a folder. The Error names the target and the fix.
+Status prepareAtomicTarget(const std::filesystem::path& target);
+
 /// Writes `bytes` as the whole content of `target`, atomically.
 Status writeBytesAtomically(const std::filesystem::path& target, std::span<const unsigned char> bytes);
 

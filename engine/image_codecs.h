@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/image.h"
@@ -32,15 +33,35 @@ Bytes encodePfm(const Image& image);
 /// A PFM file (colour "PF" or grey "Pf", either byte order) as linear RGB.
 Result<Image> decodePfm(const std::filesystem::path& file);
 
-/// PNG from 8-bit sRGB triples, with libpng (image_png.cpp).
-Result<Bytes> encodePng(int width, int height, const unsigned char* srgb, const ImageMetadata& metadata);
+/// PNG from 8-bit sRGB triples (channels 3) or sRGB + straight alpha
+/// (channels 4), with libpng (image_png.cpp).
+Result<Bytes> encodePng(int width, int height, int channels, const unsigned char* srgb, const ImageMetadata& metadata);
 
-/// .exr or .hdr from linear radiance; `pixels` holds width * height Rgb.
+/// .exr or .hdr from linear radiance; an .exr also holds the image's layers.
 Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const ImageMetadata& metadata,
                                    bool halfFloat);
-/// .png or .jpg from 8-bit sRGB triples.
-Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, const unsigned char* srgb,
-                                    const ImageMetadata& metadata);
+/// .png or .jpg from 8-bit sRGB triples (or with alpha, channels 4).
+Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, int channels,
+                                    const unsigned char* srgb, const ImageMetadata& metadata);
+
+/// The attributes a PNG stores as text, in order, as (key, value): Software,
+/// penumbra:version, spp, render_seconds, seed, scene, integrator, then
+/// metadata.attributes; empty values are left out. An .exr stores the same
+/// keys, the first ones typed (engine/oiio/plugin.cpp). Inline because the
+/// OpenImageIO plugin links no engine code.
+inline std::vector<std::pair<std::string, std::string>> textAttributes(const ImageMetadata& metadata) {
+  std::vector<std::pair<std::string, std::string>> out = {
+      {"Software", std::string("penumbra ") + PENUMBRA_VERSION},
+      {"penumbra:version", PENUMBRA_VERSION},
+      {"penumbra:spp", std::to_string(metadata.spp)},
+      {"penumbra:render_seconds", std::to_string(metadata.renderSeconds)},
+      {"penumbra:seed", std::to_string(metadata.seed)},
+      {"penumbra:scene", metadata.scene},
+      {"penumbra:integrator", metadata.integrator}};
+  out.insert(out.end(), metadata.attributes.begin(), metadata.attributes.end());
+  std::erase_if(out, [](const auto& entry) { return entry.second.empty(); });
+  return out;
+}
 /// Any file OpenImageIO reads, as linear RGB (8-bit sRGB decoded).
 Result<Image> decodeWithOiio(const std::filesystem::path& file);
 

@@ -128,6 +128,11 @@ Result<Bytes> encodeLinear(const fs::path& file, const FormatEntry& format, cons
   return image_codecs::encodeLinearWithOiio(format.format, finite, metadata, half);
 }
 
+const ImageLayer* alphaLayer(const Image& image) {
+  const ImageLayer* alpha = image.layer("alpha");
+  return alpha && alpha->channels.size() == 1 ? alpha : nullptr;
+}
+
 Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, const Image& image,
                             const ImageMetadata& metadata, const DisplayOptions& display, std::size_t nonFinite) {
   const std::optional<ToneMap> curve = parseToneMap(display.toneMap);
@@ -136,10 +141,59 @@ Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, con
     return Error{fmt::format("exposure {} is not a finite number of stops", display.exposure)};
   }
   if (nonFinite > 0) spdlog::warn("{}: {} pixels are NaN or infinite; written as 0", file.string(), nonFinite);
-  const Bytes pixels = encodeForDisplay(image, display.exposure, *curve);
-  if (format.format == FileFormat::Png) return image_codecs::encodePng(image.width, image.height, pixels.data(), metadata);
-  return image_codecs::encodeDisplayWithOiio(format.format, image.width, image.height, pixels.data(), metadata);
+  std::vector<unsigned char> pixels = encodeForDisplay(image, display.exposure, *curve);
+  int channels = 3;
+  if (const ImageLayer* alpha = alphaLayer(image); alpha && format.format == FileFormat::Png) {
+    // Straight (not premultiplied) alpha, as PNG defines it.
+    channels = 4;
+    std::vector<unsigned char> rgba(image.pixels.size() * 4);
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+      for (int c = 0; c < 3; ++c) rgba[4 * i + std::size_t(c)] = pixels[3 * i + std::size_t(c)];
+      rgba[4 * i + 3] = static_cast<unsigned char>(saturate(alpha->values[i]) * 255.0f + 0.5f);
+    }
+    pixels = std::move(rgba);
+  }
+  if (format.format == FileFormat::Png)
+    return image_codecs::encodePng(image.width, image.height, channels, pixels.data(), metadata);
+  return image_codecs::encodeDisplayWithOiio(format.format, image.width, image.height, channels, pixels.data(),
+                                             metadata);
 }
+
+/// Whether the file of `format` holds `layer` itself rather than a file beside it.
+bool holdsLayer(FileFormat format, const ImageLayer& layer) {
+  if (format == FileFormat::Exr) return true;
+  return format == FileFormat::Png && layer.name == "alpha" && layer.channels.size() == 1;
+}
+
+/// A layer as an image of its own: one channel repeated as grey, three as RGB.
+Image layerAsImage(int width, int height, const ImageLayer& layer) {
+  Image out(width, height);
+  const std::size_t channels = layer.channels.size();
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    const float* v = &layer.values[i * channels];
+    out.pixels[i] = channels >= 3 ? Rgb(v[0], v[1], v[2]) : Rgb(v[0]);
+  }
+  return out;
+}
+
+Status checkFormat(const fs::path& file, const FormatEntry* format) {
+  if (!format) {
+    const std::string extension = file.extension().string();
+    return Error{fmt::format("cannot write '{}': {}; use one of {}", file.string(),
+                             extension.empty() ? std::string("the name has no extension to tell the format")
+                                               : fmt::format("unknown image format '{}'", extension),
+                             supportedImageExtensions())};
+  }
+  const bool ownCodec = format->format == FileFormat::Pfm || format->format == FileFormat::Png;
+  if (!ownCodec && !image_codecs::haveOpenImageIO()) {
+    return Error{fmt::format("cannot write '{}': {}; write .pfm instead", file.string(),
+                             image_codecs::openImageIOProblem())};
+  }
+  return {};
+}
+
+Status writeOneFile(const fs::path& file, const FormatEntry& format, const Image& image,
+                    const ImageMetadata& metadata, const DisplayOptions& display);
 
 }  // namespace
 
@@ -169,24 +223,46 @@ std::string supportedImageExtensions() {
   return list;
 }
 
+Status checkImageFileName(const fs::path& file) { return checkFormat(file, formatOf(file)); }
+
+fs::path layerFile(const fs::path& file, const ImageLayer& layer) {
+  const FormatEntry* format = formatOf(file);
+  const bool data = layer.name != "albedo";
+  const bool eightBit = format && isDisplayReferred(format->format);
+  fs::path out = file;
+  out.replace_extension(fmt::format(".{}{}", layer.name, eightBit && data ? ".pfm" : file.extension().string()));
+  return out;
+}
+
 Status writeImage(const fs::path& file, const Image& image, const ImageMetadata& metadata,
                   const DisplayOptions& display) {
   const FormatEntry* format = formatOf(file);
-  if (!format) {
-    const std::string extension = file.extension().string();
-    return Error{fmt::format("cannot write '{}': {}; use one of {}", file.string(),
-                             extension.empty() ? std::string("the name has no extension to tell the format")
-                                               : fmt::format("unknown image format '{}'", extension),
-                             supportedImageExtensions())};
+  if (Status s = checkFormat(file, format); !s) return s;
+  if (Status s = writeOneFile(file, *format, image, metadata, display); !s) return s;
+  for (const ImageLayer& layer : image.layers) {
+    if (holdsLayer(format->format, layer)) continue;
+    const fs::path beside = layerFile(file, layer);
+    const FormatEntry* besideFormat = formatOf(beside);
+    if (Status s = checkFormat(beside, besideFormat); !s) return s;
+    // A layer's values are shown as they are: no exposure, no tone curve.
+    if (Status s = writeOneFile(beside, *besideFormat, layerAsImage(image.width, image.height, layer), metadata, {});
+        !s)
+      return s;
   }
-  const bool ownCodec = format->format == FileFormat::Pfm || format->format == FileFormat::Png;
-  if (!ownCodec && !image_codecs::haveOpenImageIO()) {
-    return Error{fmt::format("cannot write '{}': {}; write .pfm instead", file.string(),
-                             image_codecs::openImageIOProblem())};
-  }
+  return {};
+}
+
+namespace {
+
+Status writeOneFile(const fs::path& file, const FormatEntry& formatEntry, const Image& image,
+                    const ImageMetadata& metadata, const DisplayOptions& display) {
+  const FormatEntry* format = &formatEntry;
   // The conversion buffer and the encoded file, held at once.
   const int bytesPerChannel = isDisplayReferred(format->format) ? 2 : 8;
-  if (Status s = image_codecs::checkBufferFits(image.width, image.height, 3, bytesPerChannel); !s) {
+  int channels = 3;
+  for (const ImageLayer& layer : image.layers)
+    if (holdsLayer(format->format, layer)) channels += int(layer.channels.size());
+  if (Status s = image_codecs::checkBufferFits(image.width, image.height, channels, bytesPerChannel); !s) {
     return Error{fmt::format("cannot write '{}': {}", file.string(), s.message())};
   }
   if (image.width > format->maxDimension || image.height > format->maxDimension) {
@@ -198,6 +274,11 @@ Status writeImage(const fs::path& file, const Image& image, const ImageMetadata&
     return Error{fmt::format("cannot write '{}': the image claims {} x {} pixels but holds {}", file.string(),
                              image.width, image.height, image.pixels.size())};
   }
+  for (const ImageLayer& layer : image.layers)
+    if (layer.values.size() != image.pixels.size() * layer.channels.size())
+      return Error{fmt::format("cannot write '{}': its {} layer holds {} values for {} pixels of {} channels",
+                               file.string(), layer.name, layer.values.size(), image.pixels.size(),
+                               layer.channels.size())};
   const std::size_t nonFinite = countNonFinite(image);
   try {
     Result<Bytes> encoded = isDisplayReferred(format->format)
@@ -211,6 +292,9 @@ Status writeImage(const fs::path& file, const Image& image, const ImageMetadata&
     return Error{fmt::format("cannot write '{}': {}", file.string(), e.what())};
   }
 }
+
+
+}  // namespace
 
 Result<Image> readImage(const fs::path& file) {
   const auto cannotRead = [&](const std::string& reason) {

@@ -5,6 +5,7 @@
 
 #include <csetjmp>
 #include <string>
+#include <vector>
 
 #include "engine/image_codecs.h"
 
@@ -29,7 +30,7 @@ void ignoreWarning(png_structp, png_const_charp) {}
 
 /// Everything that may be jumped over holds no destructor: the strings and
 /// the output live in the caller.
-bool encodeInto(Bytes& out, std::string& error, int width, int height, const unsigned char* srgb,
+bool encodeInto(Bytes& out, std::string& error, int width, int height, int channels, const unsigned char* srgb,
                 png_text* texts, int textCount) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, keepError, ignoreWarning);
   if (!png) {
@@ -43,12 +44,13 @@ bool encodeInto(Bytes& out, std::string& error, int width, int height, const uns
     return false;
   }
   png_set_write_fn(png, &out, appendToBytes, noFlush);
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8,
+               channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_set_text(png, info, texts, textCount);
   png_write_info(png, info);
-  const std::size_t rowBytes = std::size_t(width) * 3;
+  const std::size_t rowBytes = std::size_t(width) * std::size_t(channels);
   for (int y = 0; y < height; ++y) png_write_row(png, srgb + std::size_t(y) * rowBytes);
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
@@ -57,30 +59,21 @@ bool encodeInto(Bytes& out, std::string& error, int width, int height, const uns
 
 }  // namespace
 
-Result<Bytes> encodePng(int width, int height, const unsigned char* srgb, const ImageMetadata& metadata) {
-  // The same keys the EXR writer stores (no date: the same render gives the same bytes).
-  std::string values[] = {std::string("penumbra ") + PENUMBRA_VERSION,
-                          PENUMBRA_VERSION,
-                          std::to_string(metadata.spp),
-                          std::to_string(metadata.renderSeconds),
-                          std::to_string(metadata.seed),
-                          metadata.scene,
-                          metadata.integrator};
-  const char* keys[] = {"Software",           "penumbra:version", "penumbra:spp",       "penumbra:render_seconds",
-                        "penumbra:seed",      "penumbra:scene",   "penumbra:integrator"};
-  png_text texts[7] = {};
-  int count = 0;
-  for (int i = 0; i < 7; ++i) {
-    if (values[i].empty()) continue;
-    texts[count].compression = PNG_TEXT_COMPRESSION_NONE;
-    texts[count].key = const_cast<char*>(keys[i]);
-    texts[count].text = values[i].data();
-    texts[count].text_length = values[i].size();
-    ++count;
+Result<Bytes> encodePng(int width, int height, int channels, const unsigned char* srgb,
+                        const ImageMetadata& metadata) {
+  // No date: the same render gives the same bytes.
+  std::vector<std::pair<std::string, std::string>> attributes = textAttributes(metadata);
+  std::vector<png_text> texts(attributes.size());
+  for (std::size_t i = 0; i < attributes.size(); ++i) {
+    texts[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    texts[i].key = attributes[i].first.data();
+    texts[i].text = attributes[i].second.data();
+    texts[i].text_length = attributes[i].second.size();
   }
+  const int count = int(texts.size());
   Bytes out;
   std::string error;
-  if (!encodeInto(out, error, width, height, srgb, texts, count)) return Error{"libpng: " + error};
+  if (!encodeInto(out, error, width, height, channels, srgb, texts.data(), count)) return Error{"libpng: " + error};
   return out;
 }
 

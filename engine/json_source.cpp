@@ -274,7 +274,63 @@ SourceLocation JsonSource::atOffset(std::size_t offset) const {
   return {fileName_, int(line), column};
 }
 
+namespace {
+
+/// Whether `pointer` is `prefix` or lies inside it.
+bool within(const std::string& pointer, const std::string& prefix) {
+  return pointer.size() >= prefix.size() && pointer.compare(0, prefix.size(), prefix) == 0 &&
+         (pointer.size() == prefix.size() || pointer[prefix.size()] == '/');
+}
+
+/// The reference tokens of a JSON pointer, unescaped ("~1" is '/', "~0" is '~').
+std::vector<std::string> pointerTokens(const std::string& pointer) {
+  std::vector<std::string> tokens;
+  for (std::size_t i = 0; i < pointer.size(); ++i) {
+    if (pointer[i] == '/') {
+      tokens.emplace_back();
+    } else if (pointer[i] == '~' && i + 1 < pointer.size()) {
+      tokens.back().push_back(pointer[i + 1] == '1' ? '/' : '~');
+      ++i;
+    } else {
+      tokens.back().push_back(pointer[i]);
+    }
+  }
+  return tokens;
+}
+
+}  // namespace
+
+void JsonSource::override(const std::string& pointer, OrderedJson value, const std::string& origin) {
+  const SourceLocation where{origin, 0, 0};
+  OrderedJson* at = &root_;
+  std::string walked;
+  for (const std::string& token : pointerTokens(pointer)) {
+    if (at->is_null()) *at = OrderedJson::object();
+    if (at->is_object()) {
+      at = &(*at)[token];
+    } else if (at->is_array()) {
+      const bool digits = !token.empty() && token.size() < 10 && token.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || std::stoul(token) >= at->size())
+        throw InputError(where,
+                         fmt::format("\"{}\" is an array of {} entries, and \"{}\" is not one of its indices", walked,
+                                     at->size(), token),
+                         fmt::format("name an entry by its index from 0, e.g. {}.0", walked));
+      at = &(*at)[std::stoul(token)];
+    } else {
+      throw InputError(where,
+                       fmt::format("\"{}\" is {}, not an object, so it has no \"{}\"", walked,
+                                   at->is_string() ? "a string" : "a value", token),
+                       fmt::format("set {} itself", walked));
+    }
+    walked = walked.empty() ? token : fmt::format("{}.{}", walked, token);
+  }
+  *at = std::move(value);
+  overrides_.emplace_back(pointer, origin);
+}
+
 SourceLocation JsonSource::locate(const std::string& pointer) const {
+  for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+    if (within(pointer, it->first)) return {it->second, 0, 0};
   std::string p = pointer;
   while (true) {
     const auto it = valueOffsets_.find(p);
@@ -285,6 +341,8 @@ SourceLocation JsonSource::locate(const std::string& pointer) const {
 }
 
 SourceLocation JsonSource::locateKey(const std::string& pointer) const {
+  for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+    if (within(pointer, it->first)) return {it->second, 0, 0};
   const auto it = keyOffsets_.find(pointer);
   return it != keyOffsets_.end() ? atOffset(it->second) : locate(pointer);
 }

@@ -34,6 +34,13 @@ class JsonSource {
   /// for array elements and the root).
   SourceLocation locateKey(const std::string& pointer) const;
 
+  /// Replaces (or adds) the value at `pointer`, creating the objects on the
+  /// way that the file lacks; `origin` ("--set camera.fov_y=30") is where
+  /// every later message about that value or anything inside it points.
+  /// Throws InputError at `origin` when the way passes through a value that
+  /// is neither an object nor an array, or an array index past its end.
+  void override(const std::string& pointer, OrderedJson value, const std::string& origin);
+
  private:
   JsonSource() = default;
   SourceLocation atOffset(std::size_t offset) const;
@@ -45,6 +52,7 @@ class JsonSource {
   std::string text_;                     // kept to count columns in characters, not bytes
   std::unordered_map<std::string, std::size_t> valueOffsets_;
   std::unordered_map<std::string, std::size_t> keyOffsets_;
+  std::vector<std::pair<std::string, std::string>> overrides_;  // (pointer, origin), later ones win
 };
 
 /// One JSON-pointer reference token: "~" and "/" escaped as RFC 6901 says.

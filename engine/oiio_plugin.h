@@ -15,14 +15,14 @@ namespace penumbra::image_codecs {
 
 /// Bumped whenever the table or the types it passes change, so a stale
 /// plugin is refused rather than called with the wrong layout.
-constexpr int kOiioPluginAbi = 1;
+constexpr int kOiioPluginAbi = 2;
 
 struct OiioPluginTable {
   int abi;
   Result<Bytes> (*encodeLinear)(FileFormat format, const Image& image, const ImageMetadata& metadata,
                                 bool halfFloat);
-  Result<Bytes> (*encodeDisplay)(FileFormat format, int width, int height, const unsigned char* srgb,
-                                 const ImageMetadata& metadata);
+  Result<Bytes> (*encodeDisplay)(FileFormat format, int width, int height, int channels,
+                                 const unsigned char* srgb, const ImageMetadata& metadata);
   Result<Image> (*decode)(const std::filesystem::path& file,
                           Status (*checkFits)(std::int64_t width, std::int64_t height, int channels,
                                               int bytesPerChannel));

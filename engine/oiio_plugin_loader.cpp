@@ -80,10 +80,10 @@ Result<Bytes> encodeLinearWithOiio(FileFormat format, const Image& image, const 
   return plugin().table->encodeLinear(format, image, metadata, halfFloat);
 }
 
-Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, const unsigned char* srgb,
-                                    const ImageMetadata& metadata) {
+Result<Bytes> encodeDisplayWithOiio(FileFormat format, int width, int height, int channels,
+                                    const unsigned char* srgb, const ImageMetadata& metadata) {
   if (!haveOpenImageIO()) return Error{openImageIOProblem()};
-  return plugin().table->encodeDisplay(format, width, height, srgb, metadata);
+  return plugin().table->encodeDisplay(format, width, height, channels, srgb, metadata);
 }
 
 Result<Image> decodeWithOiio(const std::filesystem::path& file) {

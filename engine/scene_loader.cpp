@@ -94,10 +94,45 @@ Scene buildScene(const JsonSource& source, const std::filesystem::path& name, Di
 
 }  // namespace
 
+Result<SceneOverride> parseSceneOverride(std::string_view assignment, std::string origin) {
+  const std::size_t equals = assignment.find('=');
+  if (equals == std::string_view::npos || equals == 0)
+    return Error{fmt::format("{}: expected KEY=VALUE with the key as a dotted path, e.g. camera.fov_y=30", origin)};
+  const std::string_view key = assignment.substr(0, equals);
+  if (key.front() == '.' || key.back() == '.' || key.find("..") != std::string_view::npos)
+    return Error{fmt::format("{}: \"{}\" is not a dotted path of keys", origin, key)};
+  return SceneOverride{std::string(key), std::string(assignment.substr(equals + 1)), std::move(origin)};
+}
+
+namespace {
+
+std::string dottedToPointer(const std::string& dotted) {
+  std::string pointer;
+  std::size_t start = 0;
+  while (start <= dotted.size()) {
+    const std::size_t dot = std::min(dotted.find('.', start), dotted.size());
+    pointer += fmt::format("/{}", jsonPointerToken(dotted.substr(start, dot - start)));
+    start = dot + 1;
+  }
+  return pointer;
+}
+
+void applyOverrides(JsonSource& source, const std::vector<SceneOverride>& overrides) {
+  for (const SceneOverride& o : overrides) {
+    // JSON where it is JSON; anything else ("path", "red") is the string itself.
+    OrderedJson value = OrderedJson::parse(o.value, nullptr, false);
+    if (value.is_discarded()) value = o.value;
+    source.override(dottedToPointer(o.path), std::move(value), o.origin);
+  }
+}
+
+}  // namespace
+
 Result<Scene> parseScene(std::string_view json, const std::filesystem::path& nameForMessages,
-                         Diagnostics& diagnostics) {
+                         Diagnostics& diagnostics, const std::vector<SceneOverride>& overrides) {
   try {
-    const JsonSource source = JsonSource::parse(json, nameForMessages.string());
+    JsonSource source = JsonSource::parse(json, nameForMessages.string());
+    applyOverrides(source, overrides);
     return buildScene(source, nameForMessages, diagnostics);
   } catch (const InputError& e) {
     return Error{e.what()};
@@ -107,14 +142,15 @@ Result<Scene> parseScene(std::string_view json, const std::filesystem::path& nam
   }
 }
 
-Result<Scene> loadScene(const std::filesystem::path& file, Diagnostics& diagnostics) {
+Result<Scene> loadScene(const std::filesystem::path& file, Diagnostics& diagnostics,
+                        const std::vector<SceneOverride>& overrides) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
     return Error{fmt::format("{}: cannot open the scene file: {}", file.string(), std::strerror(errno))};
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) return Error{fmt::format("{}: cannot read the scene file", file.string())};
-  return parseScene(text.str(), file, diagnostics);
+  return parseScene(text.str(), file, diagnostics, overrides);
 }
 
 }  // namespace penumbra

@@ -7,12 +7,24 @@
 #include <limits>
 
 #include "engine/scene_loader_parts.h"
+#include "engine/settings_limits.h"
 
 namespace penumbra::scene_detail {
 namespace {
 
-constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
-constexpr std::int64_t kMaxPixels = std::int64_t(1) << 31;
+/// An integer within its entry of engine/settings_limits.h, or an error here.
+std::int64_t readSetting(const Node& node, const IntLimit& limit) {
+  const std::int64_t v = readInteger(node, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  if (const std::string why = outOfRange(limit, v); !why.empty()) node.fail(fmt::format("{} is out of range", v), why);
+  return v;
+}
+
+double readSetting(const Node& node, const RealLimit& limit) {
+  const double v = readNumber(node);
+  if (const std::string why = outOfRange(limit, v); !why.empty())
+    node.fail(fmt::format("{} is out of range", number(v)), why);
+  return v;
+}
 
 // Angle between two non-zero directions below which they count as parallel.
 constexpr float kParallelSine = 1e-4f;
@@ -80,12 +92,15 @@ void readCamera(const Node& node, Camera& camera) {
     const OrderedJson& j = res->json();
     if (!j.is_array() || j.size() != 2)
       res->fail(fmt::format("expected [width, height] in pixels, got {}", describe(j)));
-    camera.width = int(readInteger(res->element(0), 1, kIntMax));
-    camera.height = int(readInteger(res->element(1), 1, kIntMax));
-    if (std::int64_t(camera.width) * camera.height > kMaxPixels)
-      res->fail(fmt::format("{} x {} is {} pixels, more than the 2^31 an image can hold", camera.width,
-                            camera.height, std::int64_t(camera.width) * camera.height),
+    // The pixel count first: it is the limit a huge request meets, and says so in pixels.
+    const std::int64_t width = readInteger(res->element(0), 1, limits::kMaxPixels);
+    const std::int64_t height = readInteger(res->element(1), 1, limits::kMaxPixels);
+    if (width * height > limits::kMaxPixels)
+      res->fail(fmt::format("{} x {} is {} pixels, more than the 2^31 an image can hold", width, height,
+                            width * height),
                 "render a smaller image (or tiles of it)");
+    camera.width = int(readSetting(res->element(0), limits::kResolution));
+    camera.height = int(readSetting(res->element(1), limits::kResolution));
   }
   camera.lensRadius = 0.0f;
   if (const auto lens = r.get("lens_radius")) camera.lensRadius = nonNegativeFloat(*lens, "lens_radius");
@@ -94,20 +109,16 @@ void readCamera(const Node& node, Camera& camera) {
 }
 
 void readRenderSettings(const Node& node, RenderSettings& s) {
+  using namespace limits;
   const ObjectReader r(node, "render",
                        {"spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure",
                         "tone_map", "ambient", "fresnel", "adaptive"});
-  if (const auto n = r.get("spp")) s.spp = int(readInteger(*n, 1, kIntMax));
-  if (const auto n = r.get("max_depth")) s.maxDepth = int(readInteger(*n, 0, 10000));
-  if (const auto n = r.get("seed")) s.seed = std::uint64_t(readInteger(*n, 0, std::numeric_limits<std::int64_t>::max()));
+  if (const auto n = r.get("spp")) s.spp = int(readSetting(*n, kSpp));
+  if (const auto n = r.get("max_depth")) s.maxDepth = int(readSetting(*n, kMaxDepth));
+  if (const auto n = r.get("seed")) s.seed = std::uint64_t(readSetting(*n, kSeed));
   if (const auto n = r.get("integrator")) s.integrator = readChoice(*n, {"raycast", "whitted", "path", "radiosity", "hybrid"});
-  if (const auto n = r.get("min_weight")) {
-    s.minWeight = readFloat(*n);
-    if (!(s.minWeight >= 0.0f && s.minWeight < 1.0f))
-      n->fail(fmt::format("min_weight is {}, outside [0, 1)", number(s.minWeight)),
-              "it is the throughput below which a ray-tree branch is cut, e.g. 0.001");
-  }
-  if (const auto n = r.get("light_samples")) s.lightSamples = int(readInteger(*n, 1, 1 << 16));
+  if (const auto n = r.get("min_weight")) s.minWeight = float(readSetting(*n, kMinWeight));
+  if (const auto n = r.get("light_samples")) s.lightSamples = int(readSetting(*n, kLightSamples));
   if (const auto f = r.get("filter")) {
     const ObjectReader fr(*f, "filter", {"type", "radius"});
     if (const auto t = fr.get("type")) {
@@ -117,41 +128,33 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
                  : type == "gaussian" ? FilterKind::Gaussian
                                       : FilterKind::Mitchell;
     }
-    if (const auto radius = fr.get("radius")) {
-      s.filterRadius = positiveFloat(*radius, "the filter radius");
-      if (s.filterRadius > 64.0f) radius->fail("the filter radius is over 64 pixels", "use a radius of a few pixels");
-    }
+    if (const auto radius = fr.get("radius")) s.filterRadius = float(readSetting(*radius, kFilterRadius));
   }
-  if (const auto n = r.get("exposure")) s.exposure = readFloat(*n);
+  if (const auto n = r.get("exposure")) s.exposure = float(readSetting(*n, kExposure));
   if (const auto n = r.get("tone_map")) s.toneMap = readChoice(*n, {"clamp", "reinhard", "aces"});
-  if (const auto n = r.get("ambient")) s.ambient = nonNegativeFloat(*n, "ambient");
+  if (const auto n = r.get("ambient")) s.ambient = float(readSetting(*n, kAmbient));
   if (const auto n = r.get("fresnel")) s.fresnel = readChoice(*n, {"exact", "schlick"});
-  if (const auto n = r.get("adaptive")) s.adaptiveThreshold = nonNegativeFloat(*n, "adaptive");
+  if (const auto n = r.get("adaptive")) s.adaptiveThreshold = float(readSetting(*n, kAdaptive));
 }
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {
+  using namespace limits;
   const ObjectReader r(node, "radiosity",
                        {"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",
                         "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold",
                         "adaptive_passes", "max_elements"});
-  if (const auto n = r.get("max_element_area")) s.maxElementArea = nonNegativeFloat(*n, "max_element_area");
-  if (const auto n = r.get("max_element_edge")) s.maxElementEdge = nonNegativeFloat(*n, "max_element_edge");
-  if (const auto n = r.get("tessellation_tolerance"))
-    s.tessellationTolerance = nonNegativeFloat(*n, "tessellation_tolerance");
+  if (const auto n = r.get("max_element_area")) s.maxElementArea = readSetting(*n, kMaxElementArea);
+  if (const auto n = r.get("max_element_edge")) s.maxElementEdge = readSetting(*n, kMaxElementEdge);
+  if (const auto n = r.get("tessellation_tolerance")) s.tessellationTolerance = readSetting(*n, kTessellationTolerance);
   if (const auto n = r.get("form_factors")) s.formFactors = readChoice(*n, {"hemicube", "raycast", "analytic"});
-  if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readInteger(*n, 1, 16384));
-  if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readInteger(*n, 1, 1 << 20));
+  if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readSetting(*n, kHemicubeResolution));
+  if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readSetting(*n, kRaycastSamples));
   if (const auto n = r.get("solver")) s.solver = readChoice(*n, {"jacobi", "gauss-seidel", "southwell"});
-  if (const auto n = r.get("tolerance")) {
-    s.tolerance = readNumber(*n);
-    if (!(s.tolerance > 0.0 && s.tolerance < 1.0))
-      n->fail(fmt::format("tolerance is {}, outside (0, 1)", number(s.tolerance)),
-              "it is the relative residual at which the solver stops, e.g. 1e-4");
-  }
-  if (const auto n = r.get("max_iterations")) s.maxIterations = int(readInteger(*n, 1, kIntMax));
-  if (const auto n = r.get("adaptive_threshold")) s.adaptiveThreshold = nonNegativeFloat(*n, "adaptive_threshold");
-  if (const auto n = r.get("adaptive_passes")) s.adaptivePasses = int(readInteger(*n, 0, 64));
-  if (const auto n = r.get("max_elements")) s.maxElements = int(readInteger(*n, 1, kIntMax));
+  if (const auto n = r.get("tolerance")) s.tolerance = readSetting(*n, kTolerance);
+  if (const auto n = r.get("max_iterations")) s.maxIterations = int(readSetting(*n, kMaxIterations));
+  if (const auto n = r.get("adaptive_threshold")) s.adaptiveThreshold = readSetting(*n, kAdaptiveThreshold);
+  if (const auto n = r.get("adaptive_passes")) s.adaptivePasses = int(readSetting(*n, kAdaptivePasses));
+  if (const auto n = r.get("max_elements")) s.maxElements = int(readSetting(*n, kMaxElements));
 }
 
 void readLights(const Node& node, Lights& lights) {

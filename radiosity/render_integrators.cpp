@@ -62,6 +62,7 @@ class RadiosityDisplayIntegrator final : public Integrator {
  public:
   explicit RadiosityDisplayIntegrator(SharedRadiosity solved) : solved_(std::move(solved)) {}
   const char* name() const override { return "radiosity"; }
+  bool tracesSpecular() const override { return false; }
 
   Status prepare(const RenderContext& context, Stats& stats) override {
     if (Status s = ensureSolved(solved_, context, false, stats); !s) return s;
@@ -79,7 +80,7 @@ class RadiosityDisplayIntegrator final : public Integrator {
     const float toRadiance = 1.0f / kPi;
     for (int y = tile.rect.y0; y < tile.rect.y1; ++y)
       for (int x = tile.rect.x0; x < tile.rect.x1; ++x)
-        for (std::uint32_t s = 0; s < spp; ++s) {
+        for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
           Pcg32 rng = pixelSampleRng(context.settings.seed, std::uint32_t(y) * width + std::uint32_t(x), s);
           const CameraSample c = cameraSample(*context.camera, *context.filter, x, y, s, spp, rng);
           RayHit hit;
@@ -146,7 +147,10 @@ class HybridIntegrator final : public Integrator {
   }
 
   void renderTile(const TileContext& tile, TileBuffer& out) const override {
-    whitted_->renderTile(TileContext{&context_, tile.rect}, out);
+    whitted_->renderTile(TileContext{&context_, tile.rect, tile.sampleBegin, tile.sampleEnd}, out);
+  }
+  bool rendersInSamplePasses(const RenderSettings& settings) const override {
+    return whitted_->rendersInSamplePasses(settings);
   }
 
  private:

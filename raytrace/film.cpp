@@ -9,28 +9,57 @@ void FilmTile::reset(const TileRect& rect) {
   const std::size_t n = std::size_t(std::max(0, rect.width())) * std::size_t(std::max(0, rect.height()));
   weightedSum_.assign(n, DVec3(0.0));
   weightSum_.assign(n, 0.0);
+  squaredWeightedSquares_.clear();
+  squaredWeightedSum_.clear();
+  squaredWeightSum_.clear();
   rejectedSamples_ = 0;
 }
 
+void FilmTile::keepMoments() {
+  const std::size_t n = weightSum_.size();
+  squaredWeightedSquares_.assign(n, DVec3(0.0));
+  squaredWeightedSum_.assign(n, DVec3(0.0));
+  squaredWeightSum_.assign(n, 0.0);
+}
+
+void FilmTile::addMoments(std::size_t i, const DVec3& radiance, double weight) {
+  const double w2 = weight * weight;
+  squaredWeightedSquares_[i] += w2 * radiance * radiance;
+  squaredWeightedSum_[i] += w2 * radiance;
+  squaredWeightSum_[i] += w2;
+}
+
 Rgb FilmTile::pixel(int x, int y) const {
-  const std::size_t i = std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
+  const std::size_t i = index(x, y);
   if (weightSum_[i] == 0.0) return Rgb(0.0f);
   return Rgb(weightedSum_[i] / weightSum_[i]);
+}
+
+Rgb FilmTile::variance(int x, int y) const {
+  if (squaredWeightSum_.empty()) return Rgb(0.0f);
+  const std::size_t i = index(x, y);
+  const double w = weightSum_[i];
+  if (w == 0.0) return Rgb(0.0f);
+  const DVec3 mean = weightedSum_[i] / w;
+  // sum w^2 (L - m)^2 expanded, so that the mean need not be known while samples arrive.
+  const DVec3 spread =
+      squaredWeightedSquares_[i] - 2.0 * mean * squaredWeightedSum_[i] + mean * mean * squaredWeightSum_[i];
+  return Rgb(glm::max(spread, DVec3(0.0)) / (w * w));
 }
 
 std::vector<TileRect> Film::tiles(int size) const {
   std::vector<TileRect> out;
   size = std::max(size, 1);
-  for (int y = 0; y < image_.height; y += size)
-    for (int x = 0; x < image_.width; x += size)
-      out.push_back({x, y, std::min(x + size, image_.width), std::min(y + size, image_.height)});
+  for (int y = window_.y0; y < window_.y1; y += size)
+    for (int x = window_.x0; x < window_.x1; x += size)
+      out.push_back({x, y, std::min(x + size, window_.x1), std::min(y + size, window_.y1)});
   return out;
 }
 
 void Film::writeTile(const FilmTile& tile) {
   const TileRect& r = tile.rect();
   for (int y = r.y0; y < r.y1; ++y)
-    for (int x = r.x0; x < r.x1; ++x) image_.at(x, y) = tile.pixel(x, y);
+    for (int x = r.x0; x < r.x1; ++x) image_.at(x - window_.x0, y - window_.y0) = tile.pixel(x, y);
 }
 
 }  // namespace penumbra

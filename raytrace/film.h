@@ -42,28 +42,50 @@ class FilmTile {
       ++rejectedSamples_;
       return;
     }
-    const std::size_t i = std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
+    const std::size_t i = index(x, y);
     weightedSum_[i] += DVec3(radiance) * double(weight);
     weightSum_[i] += double(weight);
+    if (!squaredWeightSum_.empty()) addMoments(i, DVec3(radiance), double(weight));
   }
   /// The pixel's value: the weighted mean of its samples; black when the weights sum to zero.
   Rgb pixel(int x, int y) const;
   std::uint64_t rejectedSamples() const { return rejectedSamples_; }
 
+  /// Also keeps the second moments that variance() needs (the variance AOV);
+  /// off by default, since they double the tile's memory. Call after reset().
+  void keepMoments();
+  /// The estimated variance of the pixel's value (the weighted mean), per
+  /// channel: sum w^2 (L - mean)^2 / (sum w)^2. Zero without keepMoments().
+  Rgb variance(int x, int y) const;
+
  private:
+  std::size_t index(int x, int y) const {
+    return std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
+  }
+  void addMoments(std::size_t i, const DVec3& radiance, double weight);
+
   TileRect rect_;
   std::vector<DVec3> weightedSum_;
   std::vector<double> weightSum_;
+  // Sums of w^2 L^2, w^2 L and w^2, present only after keepMoments().
+  std::vector<DVec3> squaredWeightedSquares_;
+  std::vector<DVec3> squaredWeightedSum_;
+  std::vector<double> squaredWeightSum_;
   std::uint64_t rejectedSamples_ = 0;
 };
 
+/// The image of a window of the full frame (all of it unless cropped). Tiles
+/// and pixels are addressed in full-frame coordinates, so a pixel's samples,
+/// and so its value, do not depend on the window.
 class Film {
  public:
-  Film(int width, int height) : image_(width, height) {}
+  Film(int width, int height) : Film(TileRect{0, 0, width, height}) {}
+  explicit Film(const TileRect& window) : window_(window), image_(window.width(), window.height()) {}
 
   int width() const { return image_.width; }
   int height() const { return image_.height; }
-  /// Tiles of at most `size` x `size` pixels covering the image, row by row.
+  const TileRect& window() const { return window_; }
+  /// Tiles of at most `size` x `size` pixels covering the window, row by row.
   std::vector<TileRect> tiles(int size) const;
   /// Writes the tile's resolved pixels. Tiles are disjoint, so threads may
   /// write different tiles at the same time.
@@ -72,6 +94,7 @@ class Film {
   Image takeImage() { return std::move(image_); }
 
  private:
+  TileRect window_;
   Image image_;
 };
 

@@ -54,6 +54,10 @@ struct RenderContext {
 struct TileContext {
   const RenderContext* render;
   TileRect rect;
+  /// The pixel samples [sampleBegin, sampleEnd) of render->samplesPerPixel to
+  /// add: a render in sample passes hands each tile its ranges in order.
+  std::uint32_t sampleBegin = 0;
+  std::uint32_t sampleEnd = 0;
 };
 
 /// Rays an integrator traced, by purpose; summed over tiles for the stats.
@@ -64,7 +68,7 @@ struct RayCounters {
   // The Whitted integrator's ray trees, summed per pixel over its samples.
   std::uint64_t treePixels = 0;        // pixels whose trees were counted
   std::uint64_t treeNodes = 0;         // hits and misses of every ray in the trees
-  std::uint64_t treeMaxNodes = 0;      // the most nodes one pixel needed
+  std::uint64_t treeMaxNodes = 0;      // the most nodes one pixel needed in one sample pass
   std::uint64_t cutByDepth = 0;        // branches not traced for --max-depth
   std::uint64_t cutByWeight = 0;       // branches not traced for --min-weight
   std::uint64_t adaptivePixels = 0;    // pixels that took extra samples (--adaptive)
@@ -102,9 +106,17 @@ class Integrator {
   /// Work done once per render after the scene is built and before any tile
   /// (a radiosity solve, a photon pass); records its figures in stats.
   virtual Status prepare(const RenderContext& /*context*/, Stats& /*stats*/) { return {}; }
-  /// Adds every sample of every pixel of the tile to `out`. Called from many
-  /// threads at once on different tiles; must not throw.
+  /// Adds samples [tile.sampleBegin, tile.sampleEnd) of every pixel of the
+  /// tile to `out`. Called from many threads at once on different tiles; must
+  /// not throw.
   virtual void renderTile(const TileContext& tile, TileBuffer& out) const = 0;
+  /// False when a pixel's samples depend on one another (adaptive sampling
+  /// looks at all of the first round), so that the render must hand each tile
+  /// all its samples at once.
+  virtual bool rendersInSamplePasses(const RenderSettings& /*settings*/) const { return true; }
+  /// False for integrators that shade every surface as diffuse and so show
+  /// mirrors and glass as something else (raycast, the radiosity display).
+  virtual bool tracesSpecular() const { return true; }
 };
 
 /// The integrators this build knows, by the names the CLI and scene files use.

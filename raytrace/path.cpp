@@ -135,7 +135,7 @@ void PathIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const 
   for (int by = r.y0; by < r.y1; by += 4)
     for (int bx = r.x0; bx < r.x1; bx += 4) {
       const PixelBlock block(bx, by, r);
-      for (std::uint32_t s = 0; s < context.samplesPerPixel; ++s) {
+      for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
         CameraPacket camera(*context.camera, *context.filter, context.settings.seed, int(width), block, s,
                             context.samplesPerPixel);
         RayHit hits[16];

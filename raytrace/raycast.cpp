@@ -24,27 +24,29 @@ namespace {
 class RaycastIntegrator final : public Integrator {
  public:
   const char* name() const override { return "raycast"; }
+  bool tracesSpecular() const override { return false; }
   void renderTile(const TileContext& tile, TileBuffer& out) const override;
 
  private:
-  void renderBlock(const RenderContext& context, int bx, int by, const TileRect& rect, TileBuffer& out) const;
+  void renderBlock(const TileContext& tile, int bx, int by, TileBuffer& out) const;
 };
 
 void RaycastIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const {
   const TileRect& r = tile.rect;
   for (int by = r.y0; by < r.y1; by += 4)
-    for (int bx = r.x0; bx < r.x1; bx += 4) renderBlock(*tile.render, bx, by, r, out);
+    for (int bx = r.x0; bx < r.x1; bx += 4) renderBlock(tile, bx, by, out);
 }
 
-void RaycastIntegrator::renderBlock(const RenderContext& context, int bx, int by, const TileRect& rect,
-                                    TileBuffer& out) const {
+void RaycastIntegrator::renderBlock(const TileContext& tile, int bx, int by, TileBuffer& out) const {
+  const RenderContext& context = *tile.render;
+  const TileRect& rect = tile.rect;
   const EmbreeScene& embree = *context.embree;
   const std::vector<Material>& materials = context.scene->materials;
   const int width = context.scene->camera.width;
   const PixelBlock block(bx, by, rect);
   const bool* inside = block.inside;
 
-  for (std::uint32_t s = 0; s < context.samplesPerPixel; ++s) {
+  for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
     CameraPacket camera(*context.camera, *context.filter, context.settings.seed, width, block, s,
                         context.samplesPerPixel);
     Pcg32* rngs = camera.rngs;

@@ -9,13 +9,11 @@
 
 #include "engine/scene.h"
 #include "engine/settings.h"
+#include "engine/settings_limits.h"
 #include "engine/status.h"
 #include "raytrace/filter_table.h"
 
 namespace penumbra {
-
-inline constexpr int kMaxRenderResolution = 1 << 16;
-inline constexpr int kMaxRenderSpp = 1 << 20;
 
 /// The smallest square count of samples at least spp, as RenderSettings documents.
 inline std::uint32_t squareSampleCount(int spp) {
@@ -25,18 +23,15 @@ inline std::uint32_t squareSampleCount(int spp) {
   return side * side;
 }
 
-/// The camera's resolution, spp and light_samples.
+/// The camera's resolution and every render setting, against engine/settings_limits.h.
 inline Status checkRenderSettings(const Scene& scene, const RenderSettings& settings) {
   const Camera& c = scene.camera;
-  if (c.width < 1 || c.height < 1 || c.width > kMaxRenderResolution || c.height > kMaxRenderResolution)
+  const IntLimit& side = limits::kResolution;
+  if (!outOfRange(side, c.width).empty() || !outOfRange(side, c.height).empty())
     return Error{"the camera's resolution is " + std::to_string(c.width) + " x " + std::to_string(c.height) +
-                 "; each side must be between 1 and " + std::to_string(kMaxRenderResolution) + " pixels"};
-  if (settings.spp < 1 || settings.spp > kMaxRenderSpp)
-    return Error{"spp is " + std::to_string(settings.spp) + "; it must be between 1 and " +
-                 std::to_string(kMaxRenderSpp)};
-  if (settings.lightSamples < 0)
-    return Error{"light_samples is " + std::to_string(settings.lightSamples) + "; it must be 0 or more"};
-  return {};
+                 "; each side must be between " + std::to_string(side.min) + " and " + std::to_string(side.max) +
+                 " pixels"};
+  return validateSettings(settings);
 }
 
 /// Radii that are not positive and finite.

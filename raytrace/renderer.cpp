@@ -7,11 +7,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <new>
 #include <string>
+
+#include <spdlog/spdlog.h>
 
 #include "engine/progress.h"
 #include "raytrace/area_lights.h"
@@ -33,22 +37,92 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-/// What each TBB thread keeps between the tiles it renders.
-struct ThreadState {
+/// Past this, the accumulators that passes keep for every tile at once would
+/// crowd out the image itself; such renders take their samples in one pass.
+constexpr std::size_t kMaxPassStateBytes = std::size_t(2) << 30;
+
+/// The most samples one pass takes: small enough that a time limit or a
+/// cancellation is met soon after it is reached.
+constexpr std::uint32_t kMaxPassSamples = 64;
+
+/// What a tile keeps between the passes that add samples to it.
+struct TileState {
   TileBuffer buffer;
+  AovTile aov;
+
+  void reset(const TileRect& rect, AovSet aovs) {
+    buffer.reset(rect);
+    if (aovs.has(Aov::Variance)) buffer.film.keepMoments();
+    aov.reset(rect, aovs);
+  }
+};
+
+/// What each TBB thread sums over the tiles it renders.
+struct ThreadState {
+  TileState tile;  // reused tile after tile when the render is one pass
   RayCounters rays;
+  std::uint64_t aovRays = 0;
   std::uint64_t rejectedSamples = 0;
 };
+
+std::size_t passStateBytes(const TileRect& window, AovSet aovs) {
+  const std::size_t pixels = std::size_t(window.width()) * std::size_t(window.height());
+  std::size_t perPixel = sizeof(DVec3) + sizeof(double);
+  if (aovs.has(Aov::Variance)) perPixel += 2 * sizeof(DVec3) + sizeof(double);
+  if (aovs.needsFirstHits()) perPixel += 2 * sizeof(DVec3) + 2 * sizeof(double) + sizeof(float);
+  return pixels * perPixel;
+}
+
+/// Said once per render, so that a black or matte sphere is not taken for a bug.
+void warnAboutIgnoredMaterials(const Scene& scene, const Integrator& integrator) {
+  if (integrator.tracesSpecular()) return;
+  const bool specular = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                    [](const Material& m) { return m.hasMirror() || m.hasTransmission(); });
+  if (specular)
+    spdlog::warn("the scene has mirror or glass materials, which the {} integrator shades as diffuse; use "
+                 "--integrator whitted, hybrid or path to trace their reflections and refractions",
+                 integrator.name());
+}
+
+Status checkCrop(const Camera& camera, const TileRect& crop) {
+  if (crop.x0 < 0 || crop.y0 < 0 || crop.x1 > camera.width || crop.y1 > camera.height || crop.x0 >= crop.x1 ||
+      crop.y0 >= crop.y1)
+    return Error{"the crop window " + std::to_string(crop.x0) + "," + std::to_string(crop.y0) + "," +
+                 std::to_string(crop.x1) + "," + std::to_string(crop.y1) + " is not a non-empty window of the " +
+                 std::to_string(camera.width) + " x " + std::to_string(camera.height) +
+                 " frame; give X0,Y0,X1,Y1 with 0 <= X0 < X1 <= width and 0 <= Y0 < Y1 <= height"};
+  return {};
+}
+
+}  // namespace
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> samplePasses(std::uint32_t samplesPerPixel) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> passes;
+  std::uint32_t begin = 0, size = 1;
+  while (begin < samplesPerPixel) {
+    const std::uint32_t end = begin + std::min(size, samplesPerPixel - begin);
+    passes.emplace_back(begin, end);
+    begin = end;
+    // 1, 1, 2, 4, ...: after the first pass each doubles the samples so far.
+    if (passes.size() > 1) size = std::min(size * 2, kMaxPassSamples);
+  }
+  return passes;
+}
+
+namespace {
 
 Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& settings = options.settings;
   if (Status s = checkRenderSettings(scene, settings); !s) return Error{s.message()};
+  if (options.crop)
+    if (Status s = checkCrop(scene.camera, *options.crop); !s) return Error{s.message()};
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
   Result<std::unique_ptr<Integrator>> made =
       options.integratorFactory ? options.integratorFactory(settings.integrator) : makeIntegrator(settings.integrator);
   if (!made) return made.error();
   Integrator& integrator = *made.value();
+  warnAboutIgnoredMaterials(scene, integrator);
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   // The arena runs our tiles; the global limit also holds Embree's BVH build,
@@ -86,35 +160,73 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
       return;
     }
 
-    Film film(scene.camera.width, scene.camera.height);
+    const TileRect window = options.crop ? *options.crop : TileRect{0, 0, scene.camera.width, scene.camera.height};
+    Film film(window);
+    out.image.layers = makeAovLayers(options.aovs, window.width(), window.height());
     const std::vector<TileRect> tiles = film.tiles(kTileSize);
-    Progress progress("render", tiles.size(), "tiles", options.showProgress);
+    const bool inPasses =
+        integrator.rendersInSamplePasses(settings) && passStateBytes(window, options.aovs) <= kMaxPassStateBytes;
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> passes =
+        inPasses ? samplePasses(context.samplesPerPixel)
+                 : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{0, context.samplesPerPixel}};
+    // One pass needs no state beyond the tile in hand; several keep every tile's.
+    std::vector<TileState> tileStates(passes.size() > 1 ? tiles.size() : 0);
+    const std::uint64_t pixels = std::uint64_t(window.width()) * std::uint64_t(window.height());
+    Progress progress("render", pixels * context.samplesPerPixel, "samples", options.showProgress);
     tbb::enumerable_thread_specific<ThreadState> perThread;
+    const auto cancelled = [&] { return options.cancel && options.cancel->requested(); };
     const Clock::time_point renderStart = Clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
-      ThreadState& state = perThread.local();
-      for (std::size_t t = range.begin(); t != range.end(); ++t) {
-        state.buffer.reset(tiles[t]);
-        integrator.renderTile(TileContext{&context, tiles[t]}, state.buffer);
-        film.writeTile(state.buffer.film);
-        state.rays += state.buffer.rays;
-        state.rejectedSamples += state.buffer.film.rejectedSamples();
-        progress.advance();
+    for (const auto& [sampleBegin, sampleEnd] : passes) {
+      std::atomic<std::size_t> tilesDone{0};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
+        ThreadState& thread = perThread.local();
+        for (std::size_t t = range.begin(); t != range.end(); ++t) {
+          if (cancelled()) return;
+          TileState& tile = tileStates.empty() ? thread.tile : tileStates[t];
+          if (tileStates.empty() || sampleBegin == 0) tile.reset(tiles[t], options.aovs);
+          integrator.renderTile(TileContext{&context, tiles[t], sampleBegin, sampleEnd}, tile.buffer);
+          thread.aovRays += tile.aov.addSamples(context, sampleBegin, sampleEnd);
+          film.writeTile(tile.buffer.film);
+          tile.aov.writeTo(out.image.layers, window, tile.buffer.film);
+          thread.rays += tile.buffer.rays;
+          tile.buffer.rays = RayCounters{};
+          if (tileStates.empty()) thread.rejectedSamples += tile.buffer.film.rejectedSamples();
+          progress.advance(std::uint64_t(tiles[t].width()) * std::uint64_t(tiles[t].height()) *
+                           (sampleEnd - sampleBegin));
+          tilesDone.fetch_add(1, std::memory_order_relaxed);
+        }
+      });
+      out.samplesMost = sampleEnd;
+      if (tilesDone.load() < tiles.size()) {
+        out.completion = Completion::Cancelled;
+        break;
       }
-    });
+      out.samplesAll = sampleEnd;
+      if (options.timeLimitSeconds > 0.0 && sampleEnd < context.samplesPerPixel &&
+          secondsSince(renderStart) >= options.timeLimitSeconds) {
+        out.completion = Completion::TimeLimit;
+        break;
+      }
+    }
     const double renderSeconds = secondsSince(renderStart);
     progress.finish();
 
     RayCounters rays;
-    std::uint64_t rejected = 0;
+    std::uint64_t aovRays = 0, rejected = 0;
     for (const ThreadState& s : perThread) {
       rays += s.rays;
+      aovRays += s.aovRays;
       rejected += s.rejectedSamples;
     }
+    for (const TileState& tile : tileStates) rejected += tile.buffer.film.rejectedSamples();
     stats.set("render.integrator", std::string(integrator.name()));
     stats.set("render.filter", std::string(filterName(settings.filter)));
     stats.set("render.seconds", renderSeconds);
     stats.set("render.spp", std::int64_t(context.samplesPerPixel));
+    stats.set("render.passes", std::int64_t(passes.size()));
+    stats.set("render.samples_done", std::int64_t(out.samplesAll));
+    if (out.partial()) stats.set("render.partial", std::string(out.completion == Completion::Cancelled ? "cancelled" : "time limit"));
+    if (aovRays > 0) stats.set("rays.aov", std::int64_t(aovRays));
     stats.set("render.rejected_samples", std::int64_t(rejected));
     stats.set("rays.primary", std::int64_t(rays.primary));
     stats.set("rays.shadow", std::int64_t(rays.shadow));
@@ -129,10 +241,12 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
       stats.set("ray_tree.cut_by_weight", std::int64_t(rays.cutByWeight));
       stats.set("render.adaptive_pixels", std::int64_t(rays.adaptivePixels));
     }
-    stats.set("image.width", std::int64_t(scene.camera.width));
-    stats.set("image.height", std::int64_t(scene.camera.height));
+    stats.set("image.width", std::int64_t(window.width()));
+    stats.set("image.height", std::int64_t(window.height()));
     stats.set("threads", std::int64_t(threads));
+    std::vector<ImageLayer> layers = std::move(out.image.layers);
     out.image = film.takeImage();
+    out.image.layers = std::move(layers);
   });
   if (!failure) return Error{failure.message()};
   return Result<RenderOutput>(std::move(out));

@@ -3,13 +3,19 @@
 // out. The CLI and embedding programs call only this.
 #include <functional>
 #include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
 #include <string>
 
+#include "engine/cancel.h"
 #include "engine/image.h"
 #include "engine/scene.h"
 #include "engine/settings.h"
 #include "engine/stats.h"
 #include "engine/status.h"
+#include "raytrace/aov.h"
+#include "raytrace/film.h"
 
 namespace penumbra {
 
@@ -25,16 +31,43 @@ struct RenderOptions {
   bool showProgress = true;  // a progress bar on stderr when it is a terminal
   /// Empty: raytrace's own makeIntegrator (raytrace/integrator.h).
   IntegratorFactory integratorFactory;
+  /// A window [x0, x1) x [y0, y1) of the camera's full frame to render; the
+  /// image is the window, equal bit for bit to that part of the full frame.
+  /// Empty: the full frame.
+  std::optional<TileRect> crop;
+  /// Layers to compute beside the image (raytrace/aov.h).
+  AovSet aovs;
+  /// Stop at the end of the sample pass that reaches this many seconds of
+  /// rendering (0: no limit); the image then holds the passes done.
+  double timeLimitSeconds = 0.0;
+  /// Set from elsewhere to stop at the next tile; the image holds what is done.
+  const CancelToken* cancel = nullptr;
 };
 
+/// Why an image holds fewer samples than asked for.
+enum class Completion { Complete, TimeLimit, Cancelled };
+
 struct RenderOutput {
-  Image image;  // linear radiance, camera.width x camera.height
+  Image image;  // linear radiance over the window, with the AOV layers asked for
   Stats stats;  // bvh.*, scene.*, render.*, rays.*, image.*, threads
+  Completion completion = Completion::Complete;
+  /// Samples every pixel has; some pixels may have up to samplesMost when a
+  /// cancelled pass stopped half-way.
+  std::uint32_t samplesAll = 0;
+  std::uint32_t samplesMost = 0;
+  bool partial() const { return completion != Completion::Complete; }
 };
+
+/// The passes of a render in sample passes: [begin, end) ranges of sample
+/// indices covering [0, samplesPerPixel), doubling from 1 up to a cap, so
+/// that a whole image of a few samples comes first and a time limit or a
+/// cancellation is met within one pass.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> samplePasses(std::uint32_t samplesPerPixel);
 
 /// Renders the scene's camera view with options.settings.integrator. The
 /// same scene, settings and seed give a bit-identical image for any number of
-/// threads. Never throws; every failure is an Error with one message.
+/// threads, any crop and any split into passes. Never throws; every failure
+/// is an Error with one message.
 Result<RenderOutput> render(const Scene& scene, const RenderOptions& options);
 
 }  // namespace penumbra

@@ -79,6 +79,10 @@ class WhittedIntegrator final : public Integrator {
   const char* name() const override { return "whitted"; }
   Status prepare(const RenderContext& context, Stats& stats) override;
   void renderTile(const TileContext& tile, TileBuffer& out) const override;
+  /// Adaptive refinement judges a pixel by all of its first round of samples.
+  bool rendersInSamplePasses(const RenderSettings& settings) const override {
+    return settings.adaptiveThreshold == 0.0f;
+  }
 
  private:
   struct Block {
@@ -135,7 +139,7 @@ void WhittedIntegrator::renderTile(const TileContext& tile, TileBuffer& out) con
       std::fill(lo, lo + 16, kInfinity);
       std::fill(hi, hi + 16, 0.0f);
       Rgb radiance[16];
-      for (std::uint32_t s = 0; s < spp; ++s) {
+      for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
         traceSamples(context, block, block.inside, s, spp, out, radiance, nodes);
         for (int i = 0; i < 16; ++i) {
           lo[i] = std::min(lo[i], luminance(radiance[i]));
@@ -155,7 +159,8 @@ void WhittedIntegrator::renderTile(const TileContext& tile, TileBuffer& out) con
       }
       for (int i = 0; i < 16; ++i) {
         if (!block.inside[i]) continue;
-        out.rays.treePixels += 1;
+        // A pixel counts once, in its first pass; its nodes add up over the passes.
+        out.rays.treePixels += tile.sampleBegin == 0 ? 1 : 0;
         out.rays.treeNodes += nodes[i];
         out.rays.treeMaxNodes = std::max(out.rays.treeMaxNodes, nodes[i]);
       }

@@ -1,10 +1,14 @@
 // The formats other than PFM, through OpenImageIO: the plugin module that
 // the engine loads on first use (engine/oiio_plugin.h says why).
+#include <OpenImageIO/Imath.h>
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
 #include <cctype>
 
 #include "engine/color.h"
@@ -37,6 +41,35 @@ void addMetadata(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
   spec.attribute("penumbra:seed", std::to_string(metadata.seed));
   if (!metadata.scene.empty()) spec.attribute("penumbra:scene", metadata.scene);
   if (!metadata.integrator.empty()) spec.attribute("penumbra:integrator", metadata.integrator);
+  for (const auto& [key, value] : metadata.attributes)
+    if (!value.empty()) spec.attribute(key, value);
+  const std::array<float, 16>& cameraToWorld = metadata.cameraToWorld;
+  if (std::any_of(cameraToWorld.begin(), cameraToWorld.end(), [](float v) { return v != 0.0f; })) {
+    // OpenEXR's matrices are row vectors times the matrix: the transpose of our column-vector form.
+    const Imath::M44f toWorld = Imath::M44f(cameraToWorld[0], cameraToWorld[4], cameraToWorld[8], cameraToWorld[12],
+                                            cameraToWorld[1], cameraToWorld[5], cameraToWorld[9], cameraToWorld[13],
+                                            cameraToWorld[2], cameraToWorld[6], cameraToWorld[10], cameraToWorld[14],
+                                            cameraToWorld[3], cameraToWorld[7], cameraToWorld[11], cameraToWorld[15]);
+    spec.attribute("penumbra:camera_to_world", OIIO::TypeMatrix44, &toWorld);
+    const Imath::M44f toCamera = toWorld.inverse();
+    spec.attribute("worldToCamera", OIIO::TypeMatrix44, &toCamera);
+  }
+}
+
+/// Interleaved RGB and the layers' channels, in the order of their names.
+std::vector<float> interleave(const Image& image, std::vector<std::string>& names) {
+  names = {"R", "G", "B"};
+  for (const ImageLayer& layer : image.layers) names.insert(names.end(), layer.channels.begin(), layer.channels.end());
+  const std::size_t channels = names.size();
+  std::vector<float> out(image.pixels.size() * channels);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    float* p = &out[i * channels];
+    for (int c = 0; c < 3; ++c) p[c] = image.pixels[i][c];
+    std::size_t at = 3;
+    for (const ImageLayer& layer : image.layers)
+      for (std::size_t c = 0; c < layer.channels.size(); ++c) p[at++] = layer.values[i * layer.channels.size() + c];
+  }
+  return out;
 }
 
 /// The whole file, encoded in memory. OpenImageIO's plugins do not all
@@ -67,14 +100,27 @@ std::string lowercase(std::string s) {
 
 Result<Bytes> encodeLinear(FileFormat format, const Image& image, const ImageMetadata& metadata,
                                    bool halfFloat) {
-  OIIO::ImageSpec spec(image.width, image.height, 3, halfFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+  const OIIO::TypeDesc type = halfFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
+  if (format != FileFormat::Exr || image.layers.empty()) {
+    OIIO::ImageSpec spec(image.width, image.height, 3, type);
+    addMetadata(spec, metadata);
+    return encode(format, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
+  }
+  std::vector<std::string> names;
+  const std::vector<float> pixels = interleave(image, names);
+  OIIO::ImageSpec spec(image.width, image.height, int(names.size()), type);
+  spec.channelnames = names;
+  for (std::size_t c = 0; c < names.size(); ++c)
+    if (names[c] == "A") spec.alpha_channel = int(c);
+    else if (names[c] == "Z") spec.z_channel = int(c);
   addMetadata(spec, metadata);
-  return encode(format, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
+  return encode(format, spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
-Result<Bytes> encodeDisplay(FileFormat format, int width, int height, const unsigned char* srgb,
+Result<Bytes> encodeDisplay(FileFormat format, int width, int height, int channels, const unsigned char* srgb,
                                     const ImageMetadata& metadata) {
-  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  if (channels == 4) spec.alpha_channel = 3;
   spec.attribute("oiio:ColorSpace", "sRGB");
   if (format == FileFormat::Jpeg) spec.attribute("Compression", "jpeg:95");
   addMetadata(spec, metadata);

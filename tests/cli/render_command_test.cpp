@@ -110,10 +110,13 @@ TEST(RenderCommand, MalformedSceneFailsWithLineAndColumnAndWritesNothing) {
 
 TEST(RenderCommand, UnwritableOutputFailsAndLeavesNoPartialFile) {
   TempDir dir("unwritable");
-  CliResult r = runCli("render " + sourcePath("scenes/cornell-box.json") + " -o " + (dir / "no/such/dir/x.png").string() +
+  // A folder that can never be made, even by root: its parent is a file.
+  std::ofstream(dir / "blocker") << "a file, not a folder";
+  CliResult r = runCli("render " + sourcePath("scenes/cornell-box.json") + " -o " + (dir / "blocker/x.png").string() +
                        " --spp 1 -q");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.output.find("x.png"), std::string::npos) << r.output;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1) << "nothing but the blocker";
 }
 
 TEST(RenderCommand, UnknownExtensionIsRefusedBeforeRendering) {

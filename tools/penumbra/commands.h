@@ -7,14 +7,15 @@
 
 namespace penumbra::cli {
 
-/// What a subcommand leaves for main(): run it after parsing, get the exit status.
-using Runner = std::function<int()>;
+/// What a subcommand leaves for main(): run it after parsing (with -v or
+/// not), get the exit status (tools/penumbra/cli_support.h).
+using Runner = std::function<int(bool verbose)>;
 
 Runner addRenderCommand(CLI::App& app);
 Runner addInfoCommand(CLI::App& app);
 Runner addRadiosityCommand(CLI::App& app);
 
-/// Prints "penumbra: error: <message>" once on stderr; returns the exit status for errors.
+/// Prints "penumbra: error: <message>" once on stderr; returns kExitBadInput.
 int reportError(const std::string& message);
 
 }  // namespace penumbra::cli

@@ -54,7 +54,7 @@ Runner addInfoCommand(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("info", "Print what a scene holds: counts, bounds, materials, estimated memory");
   cmd->add_option("scene", *file, "Scene file (penumbra/1 JSON)")->required()->check(CLI::ExistingFile);
-  return [file] { return runInfo(*file); };
+  return [file](bool /*verbose*/) { return runInfo(*file); };
 }
 
 }  // namespace penumbra::cli

@@ -16,13 +16,14 @@
 #include "radiosity/gpu_solver.h"
 #include "radiosity/pipeline.h"
 #include "radiosity/render_integrators.h"
+#include "tools/penumbra/cli_support.h"
 #include "tools/penumbra/commands.h"
 
 namespace penumbra::cli {
 namespace {
 
 struct RadiosityArgs {
-  std::string scene;
+  SceneArgs scene;
   std::optional<std::string> formFactors;
   std::optional<std::string> solver;
   std::string device = "cpu";
@@ -36,7 +37,7 @@ struct RadiosityArgs {
   std::optional<double> tessellationTolerance;
   std::optional<int> hemicubeResolution;
   std::optional<int> raycastSamples;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> seed;
   std::optional<double> adaptiveThreshold;
   std::optional<int> adaptivePasses;
   std::optional<int> maxElements;
@@ -63,7 +64,14 @@ void applyOverrides(const RadiosityArgs& a, RadiositySettings& s) {
   if (a.maxElements) s.maxElements = *a.maxElements;
 }
 
-int runRadiosity(const RadiosityArgs& a) {
+int runRadiosity(const RadiosityArgs& a, bool verbose) {
+  if (Status s = checkOutputs({{a.reportFile, "--report", OutputKind::Csv},
+                               {a.patchesFile, "--patches", OutputKind::Csv},
+                               {a.matrixFile, "--matrix", OutputKind::Csv},
+                               {a.imageFile, "-o", OutputKind::Image},
+                               {a.statsFile, "--stats", OutputKind::Json}});
+      !s)
+    return reportError(s.message());
   Diagnostics diagnostics;
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
   if (!loaded) {
@@ -75,7 +83,7 @@ int runRadiosity(const RadiosityArgs& a) {
   RadiosityOptions options;
   options.settings = scene.radiosity;
   applyOverrides(a, options.settings);
-  options.seed = a.seed.value_or(scene.render.seed);
+  options.seed = a.seed ? std::uint64_t(*a.seed) : scene.render.seed;
   options.keepMatrix = !a.matrixFile.empty();
   options.measureBandwidth = true;
   options.device = a.device;
@@ -106,7 +114,9 @@ int runRadiosity(const RadiosityArgs& a) {
     const Image& image = shown->image;
     r.stats.set("display.seconds", shown->stats.number("render.seconds"));
     ImageMetadata meta;
-    meta.scene = std::filesystem::path(a.scene).filename().string();
+    meta.scene = std::filesystem::path(a.scene.file).filename().string();
+    meta.attributes.emplace_back("penumbra:command_line", commandLine());
+    meta.attributes.emplace_back("penumbra:scene_hash", fileHash(a.scene.file));
     meta.integrator = "radiosity";
     meta.seed = scene.render.seed;
     meta.spp = scene.render.spp;
@@ -116,11 +126,12 @@ int runRadiosity(const RadiosityArgs& a) {
     if (Status s = writeImage(a.imageFile, image, meta, display); !s) return reportError(s.message());
     r.stats.set("output.file", a.imageFile);
   }
-  r.stats.set("scene.file", a.scene);
+  r.stats.set("scene.file", a.scene.file);
   if (!a.statsFile.empty())
     if (Status s = writeTextAtomically(a.statsFile, r.stats.toJson()); !s) return reportError(s.message());
-  if (!a.quiet) fmt::print("{}", r.stats.summary());
-  fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
+  if (verbose) fmt::print("{}", r.stats.summary());
+  if (!a.quiet)
+    fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
              r.mesh.size(), options.settings.formFactors, options.settings.solver, r.solution.iterations,
              r.solution.residual, r.solution.converged ? "" : " (not converged)");
   if (a.device == "cuda")
@@ -135,52 +146,72 @@ int runRadiosity(const RadiosityArgs& a) {
 Runner addRadiosityCommand(CLI::App& app) {
   auto args = std::make_shared<RadiosityArgs>();
   CLI::App* cmd = app.add_subcommand("radiosity", "Solve the radiosity equation of a scene's diffuse surfaces");
-  cmd->add_option("scene", args->scene, "Scene file (penumbra/1 JSON)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--form-factors", args->formFactors, "Form-factor method")
+  cmd->footer(
+      "Defaults in brackets are the built-in ones: the scene's \"radiosity\" section overrides them, and the flags "
+      "override the scene. Exit status: 0 success, 1 bad input, 2 usage, 130 interrupted.");
+  addSceneOptions(*cmd, args->scene);
+  const RadiositySettings d;
+  const auto note = [](std::string text, const auto& value) { return fmt::format("{} [default: {}]", text, value); };
+  using namespace limits;
+  cmd->add_option("--form-factors", args->formFactors, note("Form-factor method: hemicube, raycast or analytic", d.formFactors))
       ->check(CLI::IsMember({"hemicube", "raycast", "analytic"}));
-  cmd->add_option("--solver", args->solver, "Linear solver")->check(CLI::IsMember({"jacobi", "gauss-seidel", "southwell"}));
+  cmd->add_option("--solver", args->solver, note("Linear solver: jacobi, gauss-seidel or southwell", d.solver))
+      ->check(CLI::IsMember({"jacobi", "gauss-seidel", "southwell"}));
   cmd->add_option("--device", args->device,
-                  "cpu or cuda (cuda: the Jacobi solve on the GPUs, and the raycast method's visibility rays)")
+                  note("cpu or cuda (cuda: the Jacobi solve on the GPUs, and the raycast method's visibility rays)",
+                       args->device))
       ->check(CLI::IsMember({"cpu", "cuda"}));
-  cmd->add_option("--matrix-precision", args->matrixPrecision, "How F is stored on the GPU: float, half or bf16")
+  cmd->add_option("--matrix-precision", args->matrixPrecision,
+                  note("How F is stored on the GPU: float, half or bf16", args->matrixPrecision))
       ->check(CLI::IsMember({"float", "half", "bf16"}));
-  cmd->add_option("--gpus", args->gpus, "Split the rows of F over this many GPUs (0: every visible one)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gpus", args->gpus, note("Split the rows of F over this many GPUs (0: every visible one)", args->gpus))
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--residual-every", args->residualEvery,
-                  "--device cuda: compute the residual (one --report row) every K iterations")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--tolerance", args->tolerance, "Stop at this relative residual ||B - E - rho F B|| / ||B||")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-iterations", args->maxIterations, "Stop after this many iterations (with a warning)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-element-area", args->maxElementArea, "Split patches into elements of at most this area (scene units^2; 0: no limit)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--max-element-edge", args->maxElementEdge, "Split patches into elements of at most this edge length (0: no limit)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--tessellation-tolerance", args->tessellationTolerance,
-                  "Mesh analytic shapes and CSG solids into facets within this distance of the surface (0: 1% of each "
-                  "solid's size)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--hemicube-resolution", args->hemicubeResolution, "Pixels along the hemicube's top face (even)")
-      ->check(CLI::Range(2, 8192));
-  cmd->add_option("--raycast-samples", args->raycastSamples, "Sample pairs per element pair (raycast); visibility rays per point (analytic)")
+                  note("--device cuda: compute the residual (one --report row) every K iterations", args->residualEvery))
       ->check(CLI::Range(1, 1 << 20));
-  cmd->add_option("--seed", args->seed, "Seed of every random choice (default: the scene's render seed)");
+  cmd->add_option("--tolerance", args->tolerance,
+                  note("Stop at this relative residual ||B - E - rho F B|| / ||B||", d.tolerance))
+      ->check(within(kTolerance));
+  cmd->add_option("--max-iterations", args->maxIterations,
+                  note("Stop after this many iterations (with a warning)", d.maxIterations))
+      ->check(within(kMaxIterations));
+  cmd->add_option("--max-element-area", args->maxElementArea,
+                  note("Split patches into elements of at most this area (scene units^2; 0: no limit)", d.maxElementArea))
+      ->check(within(kMaxElementArea));
+  cmd->add_option("--max-element-edge", args->maxElementEdge,
+                  note("Split patches into elements of at most this edge length (0: no limit)", d.maxElementEdge))
+      ->check(within(kMaxElementEdge));
+  cmd->add_option("--tessellation-tolerance", args->tessellationTolerance,
+                  note("Mesh analytic shapes and CSG solids into facets within this distance of the surface (0: 1% of "
+                       "each solid's size)",
+                       d.tessellationTolerance))
+      ->check(within(kTessellationTolerance));
+  cmd->add_option("--hemicube-resolution", args->hemicubeResolution,
+                  note("Pixels along the hemicube's top face (even)", d.hemicubeResolution))
+      ->check(within(kHemicubeResolution));
+  cmd->add_option("--raycast-samples", args->raycastSamples,
+                  note("Sample pairs per element pair (raycast); visibility rays per point (analytic)", d.raycastSamples))
+      ->check(within(kRaycastSamples));
+  cmd->add_option("--seed", args->seed, "Seed of every random choice [default: the scene's render.seed]")
+      ->check(within(kSeed));
   cmd->add_option("--adaptive-threshold", args->adaptiveThreshold,
-                  "Split elements whose radiosity differs from a neighbour's by more than this times the mean reflected "
-                  "radiosity, and solve again (0: off)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--adaptive-passes", args->adaptivePasses, "Adaptive split-and-solve passes after the first solve")
-      ->check(CLI::Range(0, 64));
-  cmd->add_option("--max-elements", args->maxElements, "Adaptive subdivision splits no more beyond this many elements")
-      ->check(CLI::Range(1, 1 << 30));
+                  note("Split elements whose radiosity differs from a neighbour's by more than this times the mean "
+                       "reflected radiosity, and solve again (0: off)",
+                       d.adaptiveThreshold))
+      ->check(within(kAdaptiveThreshold));
+  cmd->add_option("--adaptive-passes", args->adaptivePasses,
+                  note("Adaptive split-and-solve passes after the first solve", d.adaptivePasses))
+      ->check(within(kAdaptivePasses));
+  cmd->add_option("--max-elements", args->maxElements,
+                  note("Adaptive subdivision splits no more beyond this many elements", d.maxElements))
+      ->check(within(kMaxElements));
   cmd->add_option("--report", args->reportFile, "Write one CSV row per iteration: iteration,residual,unshot,seconds");
   cmd->add_option("--patches", args->patchesFile, "Write one CSV row per element: id,area,cx,cy,cz,nx,ny,nz,rho_*,e_*,b_*");
   cmd->add_option("--matrix", args->matrixFile, "Write the nonzero form factors as CSV: i,j,f");
   cmd->add_option("-o,--output", args->imageFile, "Write the solution as the camera sees it (radiance B/pi, Gouraud-shaded); the format follows the extension");
-  cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary");
-  return [args] { return runRadiosity(*args); };
+  cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file (.json)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary line");
+  return [args](bool verbose) { return runRadiosity(*args, verbose); };
 }
 
 }  // namespace penumbra::cli

@@ -1,6 +1,8 @@
-// `penumbra render SCENE -o OUT`: load, render, write the image and the figures.
+// `penumbra render SCENE -o OUT`: check every input and output, load, render,
+// write the image and the figures.
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -11,21 +13,27 @@
 #include "engine/diagnostics.h"
 #include "engine/image_io.h"
 #include "engine/progress.h"
-#include "engine/scene_loader.h"
 #include "radiosity/render_integrators.h"
+#include "raytrace/render_metadata.h"
 #include "raytrace/renderer.h"
+#include "tools/penumbra/cli_support.h"
 #include "tools/penumbra/commands.h"
+#include "tools/penumbra/interrupt.h"
 
 namespace penumbra::cli {
 namespace {
 
+// Not a scene setting, so not in engine/settings_limits.h: a week of rendering.
+constexpr RealLimit kTimeLimit{"--time-limit", "seconds of rendering after which the current pass is the last", 0.0,
+                               7 * 24 * 3600.0};
+
 struct RenderArgs {
-  std::string scene;
+  SceneArgs scene;
   std::string output;
   std::optional<std::string> integrator;
   std::optional<int> spp;
   std::optional<int> maxDepth;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> seed;
   std::optional<float> minWeight;
   std::optional<float> exposure;
   std::optional<std::string> toneMap;
@@ -33,6 +41,9 @@ struct RenderArgs {
   std::optional<std::string> fresnel;
   std::optional<float> ambient;
   std::optional<int> lightSamples;
+  std::string crop;
+  std::string aovs;
+  double timeLimit = 0.0;
   int threads = 0;
   std::string device = "cpu";
   int gpus = 0;  // --device cuda: every visible GPU
@@ -46,7 +57,7 @@ void applyOverrides(const RenderArgs& a, RenderSettings& s) {
   if (a.integrator) s.integrator = *a.integrator;
   if (a.spp) s.spp = *a.spp;
   if (a.maxDepth) s.maxDepth = *a.maxDepth;
-  if (a.seed) s.seed = *a.seed;
+  if (a.seed) s.seed = std::uint64_t(*a.seed);
   if (a.minWeight) s.minWeight = *a.minWeight;
   if (a.exposure) s.exposure = *a.exposure;
   if (a.toneMap) s.toneMap = *a.toneMap;
@@ -56,19 +67,68 @@ void applyOverrides(const RenderArgs& a, RenderSettings& s) {
   if (a.lightSamples) s.lightSamples = *a.lightSamples;
 }
 
-int runRender(const RenderArgs& a) {
+Result<TileRect> parseCrop(const std::string& text) {
+  TileRect r;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &r.x0, &r.y0, &r.x1, &r.y1, &rest) != 4)
+    return Error{fmt::format("--crop {}: expected X0,Y0,X1,Y1 in pixels of the full frame, e.g. 0,0,256,256", text)};
+  return r;
+}
+
+/// Everything known before the scene is read, so that a typo costs nothing.
+Status checkBeforeLoading(const RenderArgs& a, RenderOptions& options) {
+  if (!a.aovs.empty()) {
+    Result<AovSet> aovs = AovSet::parse(a.aovs);
+    if (!aovs) return Error{"--aov " + a.aovs + ": " + aovs.error().message};
+    options.aovs = aovs.value();
+  }
+  if (!a.crop.empty()) {
+    Result<TileRect> crop = parseCrop(a.crop);
+    if (!crop) return crop.error();
+    options.crop = crop.value();
+  }
+  if (a.device == "cuda" && (options.crop || !options.aovs.empty() || a.timeLimit > 0.0))
+    return Error{"--crop, --aov and --time-limit are not available with --device cuda yet; use --device cpu"};
+  std::vector<OutputFile> outputs = {{a.output, "-o", OutputKind::Image}, {a.statsFile, "--stats", OutputKind::Json}};
+  // The layers that will need files of their own beside the image.
+  for (const ImageLayer& layer : makeAovLayers(options.aovs, 1, 1)) {
+    const std::filesystem::path beside = layerFile(a.output, layer);
+    if (beside != std::filesystem::path(a.output) && std::filesystem::path(a.output).extension() != ".exr" &&
+        !(layer.name == "alpha" && std::filesystem::path(a.output).extension() == ".png"))
+      outputs.push_back({beside.string(), "--aov " + layer.name, OutputKind::Image});
+  }
+  return checkOutputs(outputs);
+}
+
+std::string summaryLine(const std::string& file, const Image& image, const RenderSettings& s, const RenderOutput& out) {
+  const double seconds = out.stats.number("render.seconds");
+  const double mrays = out.stats.number("rays.mrays_per_second");
+  std::string line = fmt::format("wrote {} ({} x {}, {} spp, {}) in {:.2f} s", file, image.width, image.height, s.spp,
+                                 s.integrator, seconds);
+  if (mrays > 0.0) line += fmt::format(", {:.1f} Mrays/s", mrays);
+  if (out.partial())
+    line += fmt::format("; partial ({}): {} of {} samples per pixel",
+                        out.completion == Completion::Cancelled ? "interrupted" : "time limit", out.samplesAll,
+                        out.stats.number("render.spp"));
+  return line;
+}
+
+int runRender(const RenderArgs& a, bool verbose) {
+  RenderOptions options;
+  if (Status s = checkBeforeLoading(a, options); !s) return reportError(s.message());
+
   Diagnostics diagnostics;
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
   diagnostics.flush();
   if (!loaded) return reportError(loaded.error().message);
   Scene& scene = loaded.value();
 
-  RenderOptions options;
   options.settings = scene.render;
   applyOverrides(a, options.settings);
   options.threads = a.threads;
   options.showProgress = !a.quiet && Progress::stderrIsTerminal();
   options.integratorFactory = radiosityIntegratorFactory();  // adds radiosity and hybrid
+  options.timeLimitSeconds = a.timeLimit;
 
   RenderOutput out;
   if (a.device == "cuda") {
@@ -80,71 +140,104 @@ int runRender(const RenderArgs& a) {
     if (!rendered) return reportError(rendered.error().message);
     out.image = std::move(rendered.value().image);
     out.stats = std::move(rendered.value().stats);
+    out.samplesAll = out.samplesMost = std::uint32_t(options.settings.spp);
   } else {
+    const InterruptScope interrupt;
+    options.cancel = &interrupt.token();
     Result<RenderOutput> rendered = render(scene, options);
     if (!rendered) return reportError(rendered.error().message);
     out = std::move(rendered.value());
     out.stats.set("device", std::string("cpu"));
   }
 
-  ImageMetadata meta;
-  meta.spp = options.settings.spp;
-  meta.renderSeconds = out.stats.number("render.seconds");
-  meta.seed = options.settings.seed;
-  meta.scene = std::filesystem::path(a.scene).filename().string();
-  meta.integrator = options.settings.integrator;
+  ImageMetadata meta = renderMetadata(scene, options, out);
+  meta.attributes.emplace_back("penumbra:command_line", commandLine());
+  meta.attributes.emplace_back("penumbra:scene_hash", fileHash(a.scene.file));
+  meta.attributes.emplace_back("penumbra:device", a.device);
   DisplayOptions display;
   display.exposure = options.settings.exposure;
   display.toneMap = options.settings.toneMap;
   display.exrFullFloat = a.exrFloat;
   if (Status s = writeImage(a.output, out.image, meta, display); !s) return reportError(s.message());
 
-  out.stats.set("scene.file", a.scene);
+  out.stats.set("scene.file", a.scene.file);
   out.stats.set("output.file", a.output);
   if (!a.statsFile.empty()) {
     if (Status s = writeTextAtomically(a.statsFile, out.stats.toJson()); !s) return reportError(s.message());
   }
-  if (!a.quiet) fmt::print("{}", out.stats.summary());
-  fmt::print("wrote {} ({}x{}, {} spp)\n", a.output, out.image.width, out.image.height, options.settings.spp);
-  return 0;
+  if (verbose) fmt::print("{}", out.stats.summary());
+  if (!a.quiet || out.partial()) fmt::print("{}\n", summaryLine(a.output, out.image, options.settings, out));
+  return out.completion == Completion::Cancelled ? kExitInterrupted : kExitSuccess;
 }
 
 }  // namespace
 
 Runner addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
+  const RenderSettings defaults;
+  const auto note = [](std::string text, const auto& value) { return fmt::format("{} [default: {}]", text, value); };
   CLI::App* cmd = app.add_subcommand("render", "Render a scene to an image");
-  cmd->add_option("scene", args->scene, "Scene file (penumbra/1 JSON)")->required()->check(CLI::ExistingFile);
+  cmd->footer(
+      "Defaults in brackets are the built-in ones: the scene's \"render\" section overrides them, and the flags "
+      "override the scene. Exit status: 0 success, 1 bad input, 2 usage, 130 interrupted (the image of the "
+      "samples done is written, marked partial).");
+  addSceneOptions(*cmd, args->scene);
   cmd->add_option("-o,--output", args->output,
-                  "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, .pfm")
+                  "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, "
+                  ".pfm")
       ->required();
-  cmd->add_option("--integrator", args->integrator, "raycast, whitted, path, radiosity (the radiosity solution, B/pi) or hybrid (radiosity's indirect diffuse + Whitted)");
-  cmd->add_option("--spp", args->spp, "Samples per pixel (stratified)")->check(CLI::Range(1, 1 << 20));
-  cmd->add_option("--max-depth", args->maxDepth, "Bounces: 0 shows only what primary rays see")->check(CLI::Range(0, 1024));
-  cmd->add_option("--min-weight", args->minWeight, "Ray-tree branches below this throughput are not traced")
-      ->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--integrator", args->integrator,
+                  note("raycast (direct light), whitted (mirrors, glass), path (the reference), radiosity (the "
+                       "radiosity solution, B/pi) or hybrid (radiosity's indirect diffuse + Whitted)",
+                       defaults.integrator))
+      ->check(CLI::IsMember({"raycast", "whitted", "path", "radiosity", "hybrid"}));
+  cmd->add_option("--spp", args->spp, note("Samples per pixel (stratified: rounded up to a square)", defaults.spp))
+      ->check(within(limits::kSpp));
+  cmd->add_option("--max-depth", args->maxDepth, note("Bounces: 0 shows only what primary rays see", defaults.maxDepth))
+      ->check(within(limits::kMaxDepth));
+  cmd->add_option("--min-weight", args->minWeight,
+                  note("Ray-tree branches below this throughput are not traced", defaults.minWeight))
+      ->check(within(limits::kMinWeight));
   cmd->add_option("--adaptive", args->adaptive,
-                  "whitted: pixels whose samples' contrast exceeds THRESHOLD get up to 4x the samples; 0 = off")
-      ->check(CLI::Range(0.0f, 1.0f));
-  cmd->add_option("--fresnel", args->fresnel, "whitted: exact or schlick Fresnel weights")
+                  note("whitted: pixels whose samples' contrast exceeds THRESHOLD get up to 4x the samples; 0 = off",
+                       defaults.adaptiveThreshold))
+      ->check(within(limits::kAdaptive));
+  cmd->add_option("--fresnel", args->fresnel, note("whitted: exact or schlick Fresnel weights", defaults.fresnel))
       ->check(CLI::IsMember({"exact", "schlick"}));
-  cmd->add_option("--ambient", args->ambient, "whitted: ambient radiance times the diffuse reflectance")
-      ->check(CLI::Range(0.0f, 1e6f));
-  cmd->add_option("--light-samples", args->lightSamples, "Shadow rays per area light per shading point")
-      ->check(CLI::Range(0, 1 << 16));
-  cmd->add_option("--threads", args->threads, "Worker threads; 0 uses every core")->check(CLI::Range(0, 4096));
-  cmd->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--ambient", args->ambient,
+                  note("whitted: ambient radiance times the diffuse reflectance", defaults.ambient))
+      ->check(within(limits::kAmbient));
+  cmd->add_option("--light-samples", args->lightSamples,
+                  note("Shadow rays towards area lights per shading point", defaults.lightSamples))
+      ->check(within(limits::kLightSamples));
+  cmd->add_option("--seed", args->seed, note("Seed of every random choice", defaults.seed))->check(within(limits::kSeed));
+  cmd->add_option("--crop", args->crop,
+                  "Render only this window of the full frame, in pixels, [X0, X1) x [Y0, Y1); the image is the window, "
+                  "equal to that part of the full render")
+      ->type_name("X0,Y0,X1,Y1");
+  cmd->add_option("--time-limit", args->timeLimit,
+                  "Stop at the end of the sample pass that reaches SECONDS of rendering and write what is done, "
+                  "marked partial [default: 0, no limit]")
+      ->check(within(kTimeLimit));
+  cmd->add_option("--aov", args->aovs,
+                  "Extra layers, comma-separated: " + AovSet::names() +
+                      "; in an .exr as more channels, otherwise as files beside the image (docs/outputs.md)")
+      ->type_name("LIST");
+  cmd->add_option("--threads", args->threads, note("Worker threads; 0 uses every core", args->threads))
+      ->check(CLI::Range(0, 4096));
+  cmd->add_option("--device", args->device, note("cpu or cuda", args->device))->check(CLI::IsMember({"cpu", "cuda"}));
   cmd->add_option("--gpus", args->gpus,
                   "--device cuda: share the image's rows over this many GPUs (0: every visible one; "
-                  "CUDA_VISIBLE_DEVICES chooses which)")
+                  "CUDA_VISIBLE_DEVICES chooses which) [default: 0]")
       ->check(CLI::Range(0, 1024));
-  cmd->add_option("--seed", args->seed, "Seed of every random choice");
-  cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file");
-  cmd->add_option("--exposure", args->exposure, "Exposure in stops for .png/.jpg");
-  cmd->add_option("--tonemap", args->toneMap, "Tone mapping for .png/.jpg")->check(CLI::IsMember({"clamp", "reinhard", "aces"}));
+  cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file (.json)");
+  cmd->add_option("--exposure", args->exposure, note("Exposure in stops for .png/.jpg", defaults.exposure))
+      ->check(within(limits::kExposure));
+  cmd->add_option("--tonemap", args->toneMap, note("Tone mapping for .png/.jpg", defaults.toneMap))
+      ->check(CLI::IsMember({"clamp", "reinhard", "aces"}));
   cmd->add_flag("--exr-float", args->exrFloat, "Write 32-bit float EXR instead of half");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary");
-  return [args] { return runRender(*args); };
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
+  return [args](bool verbose) { return runRender(*args, verbose); };
 }
 
 }  // namespace penumbra::cli
