@@ -74,6 +74,7 @@ TEST(WavefrontHost, MirrorShowsTheEmitterBehindTheCameraTimesItsReflectance) {
 TEST(WavefrontHost, RefusesCsgTexturesAndOtherIntegrators) {
   RenderSettings settings;
   Scene csg = loadTestScene("csg.json", 16, 1, settings);
+  settings.integrator = "whitted";  // the scene names hybrid, which the GPU does not render
   Result<GpuRenderOutput> out = renderOnGpu(csg, settings, hostBackend());
   ASSERT_FALSE(out.ok());
   EXPECT_NE(out.error().message.find("CSG"), std::string::npos) << out.error().message;
@@ -137,7 +138,7 @@ void expectMatchesCpu(const SceneCase& c) {
               image.pixels.size());
 }
 
-TEST(WavefrontHost, WhittedSceneMatchesCpu) { expectMatchesCpu({"whitted.json", nullptr, 96, 4}); }
+TEST(WavefrontHost, WhittedSceneMatchesCpu) { expectMatchesCpu({"whitted.json", "whitted", 96, 4}); }
 // Mirrors, glass and a checkerboard under an integrator that follows no
 // reflection (the GPU's raycast shaded the checkerboard's first colour only:
 // 28 dB in the device run's CLI comparison).
@@ -145,8 +146,8 @@ TEST(WavefrontHost, WhittedSceneRaycastMatchesCpu) { expectMatchesCpu({"whitted.
 TEST(WavefrontHost, CornellGlassRaycastMatchesCpu) { expectMatchesCpu({"cornell-glass.json", "raycast", 96, 4}); }
 TEST(WavefrontHost, CornellBoxRaycastMatchesCpu) { expectMatchesCpu({"cornell-box.json", "raycast", 64, 4}); }
 TEST(WavefrontHost, CornellBoxWhittedMatchesCpu) { expectMatchesCpu({"cornell-box.json", "whitted", 64, 4}); }
-TEST(WavefrontHost, CornellGlassMatchesCpu) { expectMatchesCpu({"cornell-glass.json", nullptr, 96, 4}); }
-TEST(WavefrontHost, AdaptiveWhittedMatchesCpu) { expectMatchesCpu({"whitted.json", nullptr, 64, 4, 0.1f}); }
+TEST(WavefrontHost, CornellGlassMatchesCpu) { expectMatchesCpu({"cornell-glass.json", "whitted", 96, 4}); }
+TEST(WavefrontHost, AdaptiveWhittedMatchesCpu) { expectMatchesCpu({"whitted.json", "whitted", 64, 4, 0.1f}); }
 TEST(WavefrontHost, MitchellAndBoxFiltersMatchCpu) {
   expectMatchesCpu({"cornell-box.json", "raycast", 48, 4, 0.0f, FilterKind::Mitchell});
   expectMatchesCpu({"cornell-glass.json", "whitted", 48, 4, 0.0f, FilterKind::Box});
@@ -163,6 +164,7 @@ namespace {
 TEST(WavefrontHost, RowBandsOverSeveralWorkersGiveTheImageOfOne) {
   RenderSettings settings;
   const Scene scene = loadTestScene("cornell-glass.json", 48, 2, settings);
+  settings.integrator = "whitted";  // the scene names hybrid, which the GPU does not render
   settings.adaptiveThreshold = 0.1f;
   const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, hostBackend());
   GpuRenderOptions three = hostBackend();

@@ -52,7 +52,7 @@ void expectDeviceMatches(const SceneCase& c) {
 
 TEST(WavefrontDevice, WhittedSceneMatchesCpuAndHost) {
   SKIP_WITHOUT_CUDA_DEVICE();
-  expectDeviceMatches({"whitted.json", nullptr, 160, 4});
+  expectDeviceMatches({"whitted.json", "whitted", 160, 4});
 }
 
 TEST(WavefrontDevice, CornellBoxRaycastMatchesCpuAndHost) {
@@ -67,13 +67,14 @@ TEST(WavefrontDevice, CornellBoxWhittedMatchesCpuAndHost) {
 
 TEST(WavefrontDevice, CornellGlassMatchesCpuAndHost) {
   SKIP_WITHOUT_CUDA_DEVICE();
-  expectDeviceMatches({"cornell-glass.json", nullptr, 128, 4});
+  expectDeviceMatches({"cornell-glass.json", "whitted", 128, 4});
 }
 
 TEST(WavefrontDevice, ManyWavesGiveTheImageOfOne) {
   SKIP_WITHOUT_CUDA_DEVICE();
   RenderSettings settings;
   const Scene scene = loadTestScene("cornell-glass.json", 64, 4, settings);
+  settings.integrator = "whitted";  // the scene names hybrid, which the GPU does not render
   const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
   GpuRenderOptions small;
   small.maxPathsPerWave = 1000;  // one sample of every pixel per wave
@@ -93,6 +94,7 @@ TEST(WavefrontDevice, TwoVirtualGpusGiveTheImageOfOne) {
   SKIP_WITHOUT_CUDA_DEVICE();
   RenderSettings settings;
   const Scene scene = loadTestScene("cornell-glass.json", 96, 4, settings);
+  settings.integrator = "whitted";  // the scene names hybrid, which the GPU does not render
   const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
   GpuRenderOptions two;
   two.gpus = 2;
@@ -109,6 +111,7 @@ TEST(WavefrontDevice, EveryVisibleGpuGivesTheImageOfOne) {
   if (deviceCount() < 2) GTEST_SKIP() << "one GPU visible; the real multi-GPU split needs two or more";
   RenderSettings settings;
   const Scene scene = loadTestScene("cornell-glass.json", 96, 4, settings);
+  settings.integrator = "whitted";  // the scene names hybrid, which the GPU does not render
   const Result<GpuRenderOutput> one = renderOnGpu(scene, settings, GpuRenderOptions{});
   GpuRenderOptions all;
   all.gpus = 0;
