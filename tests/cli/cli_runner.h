@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <string>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace penumbra::test {
 
 struct CliResult {
@@ -42,5 +45,24 @@ class TempDir {
 };
 
 inline std::string sourcePath(const std::string& relative) { return std::string(PENUMBRA_SOURCE_DIR) + "/" + relative; }
+
+/// The program started in the background, its output going to `log`, for
+/// tests that signal it while it works. Returns the child's pid.
+inline pid_t startCli(const std::string& arguments, const std::filesystem::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string command = "exec " + std::string(PENUMBRA_CLI) + " " + arguments + " > '" + log.string() + "' 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+/// The exit status of a child started by startCli; -signal when a signal ended it.
+inline int waitForCli(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1000;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
 
 }  // namespace penumbra::test

@@ -28,6 +28,9 @@ std::string quotedForShell(const std::string& arg) {
 }
 
 Status checkExtension(const OutputFile& f) {
+  std::error_code ec;
+  if (f.path.back() == '/' || std::filesystem::is_directory(f.path, ec))
+    return Error{fmt::format("{} {}: that is a folder; give a file name in it", f.flag, f.path)};
   const std::string extension = std::filesystem::path(f.path).extension().string();
   if (f.kind == OutputKind::Image) {
     if (Status s = checkImageFileName(f.path); !s) return Error{fmt::format("{}: {}", f.flag, s.message())};
