@@ -24,7 +24,8 @@ Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFacto
     solution.residual = detail::residualNorm(system, gathered, current) / detail::norm(current);
     solution.iterations = k;
     detail::record(solution, options, {k, solution.residual, nan, clock.seconds()});
-    if (solution.residual < options.tolerance || k >= options.maxIterations) break;
+    if (solution.residual < options.tolerance || k >= options.maxIterations || detail::stopRequested(options, solution))
+      break;
     for (std::size_t i = 0; i < n; ++i) {
       const float* row = f.row(i).data();
       double s0 = 0.0, s1 = 0.0, s2 = 0.0;

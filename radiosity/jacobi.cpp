@@ -23,7 +23,8 @@ Result<Solution> solveJacobi(const RadiositySystem& system, const FormFactorMatr
     solution.residual = detail::residualNorm(system, gathered, b) / detail::norm(b);
     solution.iterations = k;
     detail::record(solution, options, {k, solution.residual, nan, clock.seconds()});
-    if (solution.residual < options.tolerance || k >= options.maxIterations) break;
+    if (solution.residual < options.tolerance || k >= options.maxIterations || detail::stopRequested(options, solution))
+      break;
     for (std::size_t i = 0; i < n; ++i) b[i] = system.emission[i] + system.reflectance[i] * gathered[i];
   }
   solution.radiosity = std::move(b);

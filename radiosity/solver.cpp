@@ -61,6 +61,12 @@ void record(Solution& solution, const SolveOptions& options, const IterationRepo
 void finish(Solution& solution, const SolveOptions& options, const std::string& solver) {
   solution.converged = solution.residual < options.tolerance;
   if (solution.converged) return;
+  if (solution.cancelled) {
+    solution.warning = fmt::format("{} was interrupted after {} iterations, at relative residual {:.3g}{}", solver,
+                                   solution.iterations, solution.residual, solution.residualIsBound ? " (bound)" : "");
+    spdlog::warn("{}", solution.warning);
+    return;
+  }
   solution.warning = fmt::format(
       "{} stopped at the iteration limit ({}) with relative residual {:.3g}{} above the tolerance {:.3g}; raise "
       "--max-iterations or loosen --tolerance",

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/cancel.h"
 #include "engine/status.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/system.h"
@@ -44,6 +45,9 @@ struct SolveOptions {
   int maxIterations = 1000;
   /// Called after every iteration (and once for the starting guess, iteration 0).
   std::function<void(const IterationReport&)> onIteration;
+  /// Looked at after every iteration: once requested, the solve returns the
+  /// iterate it has (the one whose residual was last measured), marked cancelled.
+  const CancelToken* cancel = nullptr;
 };
 
 struct Solution {
@@ -55,7 +59,8 @@ struct Solution {
   double residual = 0.0;
   bool residualIsBound = false;  // southwell without a dense F
   bool converged = false;
-  std::string warning;           // set when the iteration limit stopped the solve
+  bool cancelled = false;        // stopped by SolveOptions::cancel
+  std::string warning;           // set when the iteration limit or a cancellation stopped the solve
   std::vector<IterationReport> reports;
 };
 

@@ -38,6 +38,11 @@ class SolveClock {
 
 /// Records a report row and passes it to the caller's callback.
 void record(Solution& solution, const SolveOptions& options, const IterationReport& report);
+/// Whether options.cancel asks the solve to stop; marks the solution cancelled.
+inline bool stopRequested(const SolveOptions& options, Solution& solution) {
+  solution.cancelled = solution.cancelled || (options.cancel && options.cancel->requested());
+  return solution.cancelled;
+}
 /// Sets converged or the iteration-limit warning (also logged) at the end of a solve.
 void finish(Solution& solution, const SolveOptions& options, const std::string& solver);
 /// For a system without emission: B = 0, converged at iteration 0.

@@ -66,9 +66,12 @@ Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns
     solution.ambient = interreflection * unshotArea / totalArea;
     solution.iterations = k;
     detail::record(solution, options, {k, solution.residual, unshotPower / emitted, clock.seconds()});
-    if (solution.residual < options.tolerance || k >= options.maxIterations) break;
+    if (solution.residual < options.tolerance || k >= options.maxIterations || detail::stopRequested(options, solution))
+      break;
 
     for (std::size_t shot = 0; shot < n; ++shot) {
+      // A shot can cost a row of F; the loop's top then measures and reports the iterate and stops.
+      if (options.cancel && options.cancel->requested()) break;
       std::size_t shooter = 0;
       double most = -1.0;
       for (std::size_t i = 0; i < n; ++i) {
