@@ -150,6 +150,31 @@ TEST(Solver, IterationLimitWarns) {
   EXPECT_NEAR(s->reports[2].residual, std::pow(0.9, 3) * 0.1 / (1 - std::pow(0.9, 3)), 1e-6);
 }
 
+TEST(Solver, CancellationReturnsTheIterateOfTheIterationReached) {
+  const RadiosityMesh& mesh = furnaceMesh();
+  const RadiositySystem system = test::uniformSystem(mesh, 0.9, 1.0);
+  for (const char* solver : {"jacobi", "gauss-seidel", "southwell"}) {
+    CancelToken token;
+    SolveOptions options;
+    options.tolerance = 1e-12;
+    options.cancel = &token;
+    // Asked to stop while iteration 2 is reported: the solve ends there, with that iterate.
+    options.onIteration = [&](const IterationReport& r) {
+      if (r.iteration == 2) token.request();
+    };
+    DenseColumns columns(furnaceFormFactors(mesh));
+    Result<Solution> s = std::string(solver) == "jacobi"         ? solveJacobi(system, furnaceFormFactors(mesh), options)
+                         : std::string(solver) == "gauss-seidel" ? solveGaussSeidel(system, furnaceFormFactors(mesh), options)
+                                                                 : solveSouthwell(system, columns, options);
+    ASSERT_TRUE(s.ok()) << solver;
+    EXPECT_TRUE(s->cancelled) << solver;
+    EXPECT_FALSE(s->converged) << solver;
+    EXPECT_EQ(s->iterations, 2) << solver;
+    EXPECT_NE(s->warning.find("interrupted"), std::string::npos) << solver;
+    EXPECT_DOUBLE_EQ(relativeResidual(system, furnaceFormFactors(mesh), s->radiosity), s->residual) << solver;
+  }
+}
+
 /// A 1 x 1 emitter and a 1e-3 x 1e-3 receiver 0.5 above its centre, facing it:
 /// area ratio 1e6. The receiver sees the emitter with F = 4 F_corner(0.5, 0.5, 0.5).
 TEST(Solver, AreaRatioOneMillion) {
