@@ -17,10 +17,11 @@ double cross2(const DVec2& a, const DVec2& b) { return a.x * b.y - a.y * b.x; }
 // Twice the signed area of triangle (a, b, c): positive when counter-clockwise.
 double orient(const DVec2& a, const DVec2& b, const DVec2& c) { return cross2(b - a, c - a); }
 
-// Coordinates in the Newell plane, oriented so that the polygon runs
-// counter-clockwise (positive area) in 2D.
-std::vector<DVec2> projectToNewellPlane(const std::vector<Vec3>& vertices, const DVec3& newell) {
-  const DVec3 n = glm::normalize(newell);
+// Coordinates in the plane normal to `normal`, oriented so that a polygon
+// running counter-clockwise about it (as every polygon does about Newell's
+// normal) has positive area in 2D.
+std::vector<DVec2> projectOntoPlane(const std::vector<Vec3>& vertices, const DVec3& normal) {
+  const DVec3 n = glm::normalize(normal);
   const DVec3 helper = std::fabs(n.x) < 0.9 ? DVec3(1, 0, 0) : DVec3(0, 1, 0);
   const DVec3 u = glm::normalize(glm::cross(helper, n));
   const DVec3 v = glm::cross(n, u);  // u x v = n, so CCW about n stays CCW in (u, v)
@@ -116,27 +117,56 @@ double distanceFromFirstCornerPlane(const std::vector<Vec3>& vertices) {
   return worst;
 }
 
-bool isSimplePolygon(const std::vector<Vec3>& vertices) {
-  if (vertices.size() < 4) return !isDegeneratePolygon(vertices);
-  if (isDegeneratePolygon(vertices)) return false;
-  const std::vector<DVec2> p = projectToNewellPlane(vertices, newellNormal(vertices));
+DVec3 spanningNormal(const std::vector<Vec3>& vertices) {
+  if (vertices.size() < 3) return DVec3(0.0);
+  const DVec3 a(vertices[0]);
+  DVec3 b = a;
+  for (const Vec3& v : vertices)
+    if (glm::dot(DVec3(v) - a, DVec3(v) - a) > glm::dot(b - a, b - a)) b = DVec3(v);
+  DVec3 widest(0.0);
+  for (const Vec3& v : vertices) {
+    const DVec3 c = glm::cross(b - a, DVec3(v) - a);
+    if (glm::dot(c, c) > glm::dot(widest, widest)) widest = c;
+  }
+  return widest;
+}
+
+bool isCollinearPolygon(const std::vector<Vec3>& vertices) {
+  if (vertices.size() < 3) return true;
+  const double d = polygonDiameter(vertices);
+  // Half the cross product is the spanning triangle's area: the same measure as isDegeneratePolygon's.
+  return d == 0.0 || 0.5 * glm::length(spanningNormal(vertices)) <= kDegenerateAreaRatio * d * d;
+}
+
+std::optional<std::array<std::size_t, 2>> crossingEdges(const std::vector<Vec3>& vertices) {
+  const std::size_t n = vertices.size();
+  if (n < 4) return std::nullopt;
+  // Zero net area with wide vertices is a polygon whose halves wind opposite
+  // ways; only a polygon that is also collinear has no plane to look along.
+  const bool cancelled = isDegeneratePolygon(vertices);
+  if (cancelled && isCollinearPolygon(vertices)) return std::nullopt;
+  const DVec3 normal = cancelled ? spanningNormal(vertices) : newellNormal(vertices);
+  const std::vector<DVec2> p = projectOntoPlane(vertices, normal);
   const double d = diameter2D(p);
   const double eps = 1e-12 * d * d;
-  const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
       if (adjacent) continue;
-      if (segmentsMeet(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return false;
+      if (segmentsMeet(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return std::array<std::size_t, 2>{i, j};
     }
   }
-  return true;
+  return std::nullopt;
+}
+
+bool isSimplePolygon(const std::vector<Vec3>& vertices) {
+  return !isDegeneratePolygon(vertices) && !crossingEdges(vertices);
 }
 
 std::vector<TriangleIndices> triangulatePolygon(const std::vector<Vec3>& vertices) {
   std::vector<TriangleIndices> triangles;
   if (isDegeneratePolygon(vertices)) return triangles;
-  const std::vector<DVec2> p = projectToNewellPlane(vertices, newellNormal(vertices));
+  const std::vector<DVec2> p = projectOntoPlane(vertices, newellNormal(vertices));
   const double d = diameter2D(p);
   // Corners whose turn is below this are treated as straight: clipping them
   // would make a zero-area sliver.

@@ -2,10 +2,12 @@
 // Polygons as the scene format gives them: planarity, simplicity and ear-
 // clipping triangulation. Everything here works on the projection onto the
 // plane of Newell's normal, which is defined (and orients the polygon) even
-// when the vertices are not coplanar or the first corner is reflex.
+// when the vertices are not coplanar or the first corner is reflex; only the
+// crossing test falls back to another normal where Newell's cancels out.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "engine/math.h"
@@ -44,6 +46,27 @@ bool isDegeneratePolygon(const std::vector<Vec3>& vertices);
 
 /// True when a triangle's area is negligible against its longest edge squared.
 bool isDegenerateTriangle(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// The normal (b - a) x (c - a) of a wide triangle of vertices: a = v0, b the
+/// vertex farthest from a, c the vertex farthest from the line ab. A normal
+/// of the polygon's plane that, unlike Newell's, does not cancel when parts
+/// of the polygon wind opposite ways (a bow-tie's two halves); zero when the
+/// vertices are collinear or coincide.
+DVec3 spanningNormal(const std::vector<Vec3>& vertices);
+
+/// True when the vertices lie on one line or coincide (the spanning
+/// triangle's area is negligible against the diameter squared), so the
+/// polygon spans no plane at all. Unlike isDegeneratePolygon this is false
+/// for a bow-tie, whose halves cancel in the area but which is wide.
+bool isCollinearPolygon(const std::vector<Vec3>& vertices);
+
+/// Two non-adjacent edges that cross or touch, as edge indices {i, j} with
+/// i < j (edge k runs from vertex k to vertex k + 1, the last one back to 0);
+/// nullopt when there are none. Seen along Newell's normal, or along the
+/// spanningNormal where Newell's vanishes (a symmetric bow-tie), so a
+/// self-intersection is found whatever its net area. Collinear vertices of
+/// zero area cross nothing: nullopt.
+std::optional<std::array<std::size_t, 2>> crossingEdges(const std::vector<Vec3>& vertices);
 
 /// True when no two non-adjacent edges of the projected polygon cross or touch.
 /// Ear clipping is only meaningful for simple polygons.

@@ -19,6 +19,24 @@ namespace {
 // below anything a radiosity patch could absorb.
 constexpr double kPlanarityTolerance = 1e-4;
 
+/// Edges {i, j} of `vertex` (numbered as in the file) cross: a bow-tie or figure-eight.
+[[noreturn]] void failCrossingEdges(const std::array<std::size_t, 2>& edges, const std::vector<std::size_t>& vertex,
+                                    const Node& node, const char* kind) {
+  const std::size_t n = vertex.size();
+  const auto edge = [&](std::size_t e) { return fmt::format("{} to {}", vertex[e], vertex[(e + 1) % n]); };
+  std::string fix = "list the vertices in order around the boundary, counter-clockwise seen from the front";
+  // In a quad the crossing edges are opposite; swapping the two vertices
+  // between them untwists it.
+  if (n == 4) {
+    const std::size_t a = vertex[(edges[0] + 1) % n], b = vertex[edges[1]];
+    fix += fmt::format(" (here: swap vertices {} and {})", std::min(a, b), std::max(a, b));
+  }
+  node.fail(fmt::format("the {}'s edges cross each other: the edge from vertex {} crosses the edge from vertex {} "
+                        "(counting from 0), a bow-tie or figure-eight shape",
+                        kind, edge(edges[0]), edge(edges[1])),
+            fix);
+}
+
 struct Context {
   Transform worldFromParent;
   std::optional<MaterialId> material;  // the nearest enclosing group's
@@ -40,8 +58,8 @@ class ObjectWalker {
   void readObject(const Node& node, const Context& context);
   void readPolygon(const ObjectReader& r, const Transform& world, MaterialId material, const std::string& name,
                    bool quad);
-  void addPolygon(std::vector<Vec3> vertices, MaterialId material, const std::string& name, const Node& node,
-                  const char* kind);
+  void addPolygon(std::vector<Vec3> vertices, const std::vector<std::size_t>& fileIndex, MaterialId material,
+                  const std::string& name, const Node& node, const char* kind);
   Shape readShape(const ObjectReader& r, const std::string& type);
   void readCsg(const Node& node, const Context& context);
   std::filesystem::path meshPath(const Node& fileNode) const;
@@ -137,32 +155,45 @@ void ObjectWalker::readPolygon(const ObjectReader& r, const Transform& world, Ma
   if (quad && count != 4)
     list.fail(fmt::format("a quad has exactly 4 vertices, got {}", count), "use \"type\": \"polygon\" for more");
   std::vector<Vec3> vertices;
+  std::vector<std::size_t> fileIndex;
   vertices.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) vertices.push_back(world.point(readVec3(list.element(i))));
+  for (std::size_t i = 0; i < count; ++i) {
+    vertices.push_back(world.point(readVec3(list.element(i))));
+    fileIndex.push_back(i);
+  }
   // A mirroring transform reverses the winding; reversing the list keeps the
   // front face on the side the transformed normal points to.
-  if (glm::determinant(Mat3(world.m)) < 0.0f) std::reverse(vertices.begin(), vertices.end());
-  addPolygon(std::move(vertices), material, name, r.node(), quad ? "quad" : "polygon");
+  if (glm::determinant(Mat3(world.m)) < 0.0f) {
+    std::reverse(vertices.begin(), vertices.end());
+    std::reverse(fileIndex.begin(), fileIndex.end());
+  }
+  addPolygon(std::move(vertices), fileIndex, material, name, r.node(), quad ? "quad" : "polygon");
 }
 
-void ObjectWalker::addPolygon(std::vector<Vec3> vertices, MaterialId material, const std::string& name,
-                              const Node& node, const char* kind) {
+void ObjectWalker::addPolygon(std::vector<Vec3> vertices, const std::vector<std::size_t>& fileIndex,
+                              MaterialId material, const std::string& name, const Node& node, const char* kind) {
   // Repeated vertices (a closing copy of the first, say) add nothing.
   std::vector<Vec3> distinct;
-  for (const Vec3& v : vertices)
-    if (distinct.empty() || v != distinct.back()) distinct.push_back(v);
-  if (distinct.size() > 1 && distinct.front() == distinct.back()) distinct.pop_back();
+  std::vector<std::size_t> distinctFileIndex;  // so that messages number vertices as the file does
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (distinct.empty() || vertices[i] != distinct.back()) {
+      distinct.push_back(vertices[i]);
+      distinctFileIndex.push_back(fileIndex[i]);
+    }
+  if (distinct.size() > 1 && distinct.front() == distinct.back()) {
+    distinct.pop_back();
+    distinctFileIndex.pop_back();
+  }
 
+  // Before the area test: a bow-tie's two halves cancel in its net area, and
+  // it is a mistake to report, not an empty polygon to drop.
+  if (const auto crossing = crossingEdges(distinct)) failCrossingEdges(*crossing, distinctFileIndex, node, kind);
   if (isDegeneratePolygon(distinct)) {
     diagnostics_.warn("zero-area-polygon", fmt::format("{}: dropped {} \"{}\": it has zero area (its vertices are "
                                                        "collinear or coincide)",
                                                        node.where().str(), kind, name));
     return;
   }
-  if (!isSimplePolygon(distinct))
-    node.fail(fmt::format("the {}'s edges cross each other", kind),
-              "list the vertices in order around the boundary, counter-clockwise seen from the front");
-
   const double fit = nonPlanarity(distinct);
   if (fit > kPlanarityTolerance * polygonDiameter(distinct)) {
     const std::vector<TriangleIndices> triangles = triangulatePolygon(distinct);

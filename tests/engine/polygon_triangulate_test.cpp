@@ -132,6 +132,45 @@ TEST(PolygonTriangulate, SelfIntersectingPolygonIsNotSimple) {
   EXPECT_TRUE(isSimplePolygon(xy({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}})));
 }
 
+TEST(PolygonTriangulate, CrossingEdgesNamesTheEdgesThatCross) {
+  EXPECT_EQ(crossingEdges(xy({{0, 0}, {2, 2}, {2, 0}, {0, 1}})), (std::array<std::size_t, 2>{0, 2}));
+  EXPECT_EQ(crossingEdges(xy({{0, 0}, {1, 0}, {2, 2}, {1, 2}, {2, 1}})), (std::array<std::size_t, 2>{1, 3}));
+  EXPECT_FALSE(crossingEdges(xy({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}})));  // the L is simple
+  EXPECT_FALSE(crossingEdges(xy({{0, 0}, {1, 0}, {1, 1}})));                          // a triangle cannot cross
+}
+
+TEST(PolygonTriangulate, SymmetricBowTieIsFoundAlthoughItsNetAreaIsZero) {
+  // The halves wind opposite ways and cancel: Newell's normal is exactly 0,
+  // so the crossing must be seen along another normal of the plane.
+  const std::vector<Vec3> bowTie = xy({{0, 0}, {1, 1}, {1, 0}, {0, 1}});
+  EXPECT_EQ(glm::length(newellNormal(bowTie)), 0.0);
+  EXPECT_TRUE(isDegeneratePolygon(bowTie));
+  EXPECT_FALSE(isCollinearPolygon(bowTie));
+  EXPECT_EQ(crossingEdges(bowTie), (std::array<std::size_t, 2>{0, 2}));
+  EXPECT_FALSE(isSimplePolygon(bowTie));
+  // The same in a tilted plane (z = x), and started at another vertex.
+  const std::vector<Vec3> tilted = {{1, 1, 1}, {1, 0, 1}, {0, 1, 0}, {0, 0, 0}};
+  EXPECT_LT(glm::length(newellNormal(tilted)), 1e-6);
+  EXPECT_EQ(crossingEdges(tilted), (std::array<std::size_t, 2>{1, 3}));
+}
+
+TEST(PolygonTriangulate, CollinearVerticesAreNotABowTie) {
+  const std::vector<Vec3> line = xy({{0, 0}, {1, 0}, {2, 0}, {3, 0}});
+  EXPECT_TRUE(isCollinearPolygon(line));
+  EXPECT_FALSE(crossingEdges(line));
+  EXPECT_TRUE(isCollinearPolygon(xy({{1, 1}, {1, 1}, {1, 1}, {1, 1}})));
+  EXPECT_EQ(glm::length(spanningNormal(line)), 0.0);
+  // Many nearly straight corners still span a plane: a fine circle is wide, not collinear.
+  std::vector<Vec3> circle;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / 2000.0;
+    circle.emplace_back(float(std::cos(a)), float(std::sin(a)), 0.0f);
+  }
+  EXPECT_FALSE(isCollinearPolygon(circle));
+  EXPECT_FALSE(crossingEdges(circle));
+  EXPECT_NEAR(std::fabs(glm::normalize(spanningNormal(circle)).z), 1.0, 1e-9);
+}
+
 TEST(PolygonTriangulate, ConvexCornerStartFixesAReflexSecondVertex) {
   // The L of above started so that v1 = (1, 1) is the reflex corner: then
   // (v1 - v0) x (v2 - v0) would point to -z, against the polygon's front.

@@ -309,6 +309,25 @@ TEST(SceneLoaderErrors, SelfIntersectingPolygon) {
   expectErrorAt(json, "{\"type\": \"polygon\"", {"edges cross each other", "in order around the boundary"});
 }
 
+TEST(SceneLoaderErrors, BowTieQuadSaysItsEdgesCross) {
+  // The halves cancel, so the net area is zero; it is still an input error,
+  // not an empty quad to drop.
+  const std::string json =
+      sceneWith(R"({"type": "quad", "vertices": [[0, 0, 0], [1, 1, 0], [1, 0, 0], [0, 1, 0]], "material": "white"})");
+  expectErrorAt(json, "{\"type\": \"quad\"",
+                {"objects[0]", "the quad's edges cross each other",
+                 "the edge from vertex 0 to 1 crosses the edge from vertex 2 to 3", "bow-tie or figure-eight",
+                 "in order around the boundary", "swap vertices 1 and 2"});
+}
+
+TEST(SceneLoaderErrors, BowTieUnderAMirrorIsNumberedAsInTheFile) {
+  // The mirror reverses the list inside the loader; the message must not.
+  const std::string json = sceneWith(
+      R"({"type": "group", "transform": {"scale": [-1, 1, 1]}, "children": [
+{"type": "quad", "vertices": [[0, 0, 0], [1, 1, 0], [1, 0, 0], [0, 1, 0]], "material": "white"}]})");
+  expectErrorAt(json, "{\"type\": \"quad\"", {"objects[0].children[0]", "edges cross each other", "swap vertices 1 and 2"});
+}
+
 TEST(SceneLoaderErrors, SpotLightNeedsExactlyOneDirection) {
   const std::string json = sceneWith(
       kSphere, R"("lights": [{"type": "spot", "position": [0, 1, 0], "intensity": 1, "direction": [0, -1, 0], "look_at": [0, 0, 0]}])");

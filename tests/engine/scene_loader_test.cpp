@@ -355,6 +355,17 @@ TEST(SceneLoader, ZeroAreaPolygonIsDroppedWithAWarning) {
   EXPECT_NE(first.find("inline.json:6:1"), std::string::npos) << first;  // sceneWith's objects start on line 6
 }
 
+TEST(SceneLoader, CoincidentVerticesAreStillAZeroAreaWarningNotABowTie) {
+  // Folded back on one diagonal: no edges cross, there is just no area.
+  const std::string json = sceneWith(R"({"type": "quad", "name": "folded", "vertices": [[0, 0, 0], [1, 1, 0], [1, 1, 0], [0, 0, 0]], "material": "white"},
+{"type": "quad", "vertices": )" + kUnitQuad + R"(, "material": "white"})");
+  Diagnostics d;
+  const Scene s = load(json, d);
+  EXPECT_EQ(s.polygons.size(), 1u);
+  ASSERT_EQ(d.count("zero-area-polygon"), 1u);
+  EXPECT_NE(d.summary().front().find("dropped quad \"folded\""), std::string::npos) << d.summary().front();
+}
+
 TEST(SceneLoader, NonPlanarQuadIsSplitIntoPlanarTriangles) {
   // The third corner is lifted to z = 0.5: the plane of the first three has
   // normal (0, -0.5, 1) / 1.118, and the fourth corner (0, 1, 0) lies
