@@ -4,6 +4,7 @@
 // world space; analytic shapes keep their parameters with the composed
 // transform; meshes go through MeshLibrary for instancing.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "engine/mesh_import.h"
 #include "engine/polygon_triangulate.h"
@@ -37,6 +38,26 @@ constexpr double kPlanarityTolerance = 1e-4;
             fix);
 }
 
+/// A quad's or polygon's vertices in world space, as the loader takes them in.
+struct PolygonVertices {
+  std::vector<Vec3> points;
+  std::vector<std::size_t> fileIndex;  // each point's place in the file's list, so messages number them as it does
+  bool splitIsIntended = false;        // "non_planar": "split": the file knows it is non-planar
+};
+
+/// A quad's or polygon's "non_planar": absent, or "split", the one thing the loader does with a non-planar one.
+bool readSplitIsIntended(const ObjectReader& r, const char* kind) {
+  const auto value = r.get("non_planar");
+  if (!value) return false;
+  const std::string written = readString(*value);
+  if (written != "split")
+    value->fail(fmt::format("unknown value \"{}\"", written),
+                fmt::format("the only accepted value is \"split\" (a non-planar {} is split into planar triangles, "
+                            "and the key says that is intended, so no warning); leave the key out to be warned",
+                            kind));
+  return true;
+}
+
 struct Context {
   Transform worldFromParent;
   std::optional<MaterialId> material;  // the nearest enclosing group's
@@ -58,8 +79,8 @@ class ObjectWalker {
   void readObject(const Node& node, const Context& context);
   void readPolygon(const ObjectReader& r, const Transform& world, MaterialId material, const std::string& name,
                    bool quad);
-  void addPolygon(std::vector<Vec3> vertices, const std::vector<std::size_t>& fileIndex, MaterialId material,
-                  const std::string& name, const Node& node, const char* kind);
+  void addPolygon(PolygonVertices vertices, MaterialId material, const std::string& name, const Node& node,
+                  const char* kind);
   Shape readShape(const ObjectReader& r, const std::string& type);
   void readCsg(const Node& node, const Context& context);
   std::filesystem::path meshPath(const Node& fileNode) const;
@@ -101,7 +122,7 @@ void ObjectWalker::readObject(const Node& node, const Context& context) {
   // Every object takes type, name, material and transform besides its own keys.
   const ObjectReader r = [&] {
     if (type == "quad" || type == "polygon")
-      return ObjectReader(node, "a " + type, {"type", "name", "material", "transform", "vertices"});
+      return ObjectReader(node, "a " + type, {"type", "name", "material", "transform", "vertices", "non_planar"});
     if (type == "sphere") return ObjectReader(node, "a sphere", {"type", "name", "material", "transform", "center", "radius"});
     if (type == "box") return ObjectReader(node, "a box", {"type", "name", "material", "transform", "min", "max"});
     if (type == "cylinder")
@@ -154,31 +175,32 @@ void ObjectWalker::readPolygon(const ObjectReader& r, const Transform& world, Ma
   const std::size_t count = requireArray(list, quad ? 4 : 3, "vertices [x, y, z]");
   if (quad && count != 4)
     list.fail(fmt::format("a quad has exactly 4 vertices, got {}", count), "use \"type\": \"polygon\" for more");
-  std::vector<Vec3> vertices;
-  std::vector<std::size_t> fileIndex;
-  vertices.reserve(count);
+  const char* kind = quad ? "quad" : "polygon";
+  PolygonVertices vertices;
+  vertices.splitIsIntended = readSplitIsIntended(r, kind);
+  vertices.points.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
-    vertices.push_back(world.point(readVec3(list.element(i))));
-    fileIndex.push_back(i);
+    vertices.points.push_back(world.point(readVec3(list.element(i))));
+    vertices.fileIndex.push_back(i);
   }
   // A mirroring transform reverses the winding; reversing the list keeps the
   // front face on the side the transformed normal points to.
   if (glm::determinant(Mat3(world.m)) < 0.0f) {
-    std::reverse(vertices.begin(), vertices.end());
-    std::reverse(fileIndex.begin(), fileIndex.end());
+    std::reverse(vertices.points.begin(), vertices.points.end());
+    std::reverse(vertices.fileIndex.begin(), vertices.fileIndex.end());
   }
-  addPolygon(std::move(vertices), fileIndex, material, name, r.node(), quad ? "quad" : "polygon");
+  addPolygon(std::move(vertices), material, name, r.node(), kind);
 }
 
-void ObjectWalker::addPolygon(std::vector<Vec3> vertices, const std::vector<std::size_t>& fileIndex,
-                              MaterialId material, const std::string& name, const Node& node, const char* kind) {
+void ObjectWalker::addPolygon(PolygonVertices vertices, MaterialId material, const std::string& name,
+                              const Node& node, const char* kind) {
   // Repeated vertices (a closing copy of the first, say) add nothing.
   std::vector<Vec3> distinct;
-  std::vector<std::size_t> distinctFileIndex;  // so that messages number vertices as the file does
-  for (std::size_t i = 0; i < vertices.size(); ++i)
-    if (distinct.empty() || vertices[i] != distinct.back()) {
-      distinct.push_back(vertices[i]);
-      distinctFileIndex.push_back(fileIndex[i]);
+  std::vector<std::size_t> distinctFileIndex;
+  for (std::size_t i = 0; i < vertices.points.size(); ++i)
+    if (distinct.empty() || vertices.points[i] != distinct.back()) {
+      distinct.push_back(vertices.points[i]);
+      distinctFileIndex.push_back(vertices.fileIndex[i]);
     }
   if (distinct.size() > 1 && distinct.front() == distinct.back()) {
     distinct.pop_back();
@@ -198,12 +220,15 @@ void ObjectWalker::addPolygon(std::vector<Vec3> vertices, const std::vector<std:
   if (fit > kPlanarityTolerance * polygonDiameter(distinct)) {
     const std::vector<TriangleIndices> triangles = triangulatePolygon(distinct);
     const double fromFirst = distanceFromFirstCornerPlane(distinct);
-    diagnostics_.warn("non-planar-polygon",
-                      fmt::format("{}: {} \"{}\" is non-planar by {:.3g} scene units (the farthest vertex from "
-                                  "the plane of the first three; {:.3g} from the best-fit plane); split into {} "
-                                  "planar triangles",
-                                  node.where().str(), kind, name, fromFirst > 0.0 ? fromFirst : fit, fit,
-                                  triangles.size()));
+    const std::string message =
+        fmt::format("{}: {} \"{}\" is non-planar by {:.3g} scene units (the farthest vertex from the plane of the "
+                    "first three; {:.3g} from the best-fit plane); split into {} planar triangles",
+                    node.where().str(), kind, name, fromFirst > 0.0 ? fromFirst : fit, fit, triangles.size());
+    // The split is the same either way; the key only says the file expects it.
+    if (vertices.splitIsIntended)
+      spdlog::debug("{} (\"non_planar\": \"split\")", message);
+    else
+      diagnostics_.warn("non-planar-polygon", message);
     for (const TriangleIndices& t : triangles)
       scene_.polygons.push_back({{distinct[t[0]], distinct[t[1]], distinct[t[2]]}, material, name});
     return;

@@ -328,6 +328,15 @@ TEST(SceneLoaderErrors, BowTieUnderAMirrorIsNumberedAsInTheFile) {
   expectErrorAt(json, "{\"type\": \"quad\"", {"objects[0].children[0]", "edges cross each other", "swap vertices 1 and 2"});
 }
 
+TEST(SceneLoaderErrors, NonPlanarTakesOnlySplit) {
+  const std::string json = sceneWith(
+      R"({"type": "quad", "non_planar": "keep", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1, 0.5], [0, 1, 0]], "material": "white"})");
+  expectErrorAt(json, "\"keep\"", {"objects[0].non_planar", "unknown value \"keep\"", "only accepted value is \"split\""});
+  const std::string notAString = sceneWith(
+      R"({"type": "polygon", "non_planar": true, "vertices": [[0, 0, 0], [1, 0, 0], [1, 1, 0]], "material": "white"})");
+  expectErrorAt(notAString, "true", {"objects[0].non_planar", "string"});
+}
+
 TEST(SceneLoaderErrors, SpotLightNeedsExactlyOneDirection) {
   const std::string json = sceneWith(
       kSphere, R"("lights": [{"type": "spot", "position": [0, 1, 0], "intensity": 1, "direction": [0, -1, 0], "look_at": [0, 0, 0]}])");

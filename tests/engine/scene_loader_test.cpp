@@ -419,24 +419,70 @@ TEST(SceneLoader, EmitterFacingAwayFromEverythingIsAWarning) {
   EXPECT_TRUE(found);
 }
 
-TEST(SceneLoader, CornellBoxLoadsWithItsRedWallWarning) {
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(SceneLoader, CornellBoxLoadsWithoutAWarning) {
   Diagnostics d;
   const Result<Scene> r = loadScene(PENUMBRA_SOURCE_DIR "/scenes/cornell-box.json", d);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const Scene& s = r.value();
   // 16 quads (floor, ceiling, back, two walls, light, 2 x 5 block faces);
-  // the non-planar red wall becomes two triangles.
+  // the non-planar red wall becomes two triangles, as its "non_planar" key says.
   EXPECT_EQ(s.polygons.size(), 17u);
   EXPECT_EQ(s.materialNames, (std::vector<std::string>{"white", "red", "green", "light"}));
   EXPECT_EQ(s.materials[3].emission, Rgb(17, 12, 4));
   EXPECT_EQ(s.camera.width, 512);
   EXPECT_EQ(s.render.spp, 16);
   EXPECT_EQ(s.render.maxDepth, 8);
-  EXPECT_EQ(d.total(), 1u);
-  ASSERT_EQ(d.count("non-planar-polygon"), 1u);
-  const std::string warning = d.summary().front();
+  EXPECT_EQ(d.total(), 0u) << (d.summary().empty() ? "" : d.summary().front());
+}
+
+TEST(SceneLoader, CornellRedWallWithoutTheKeyWarnsAndSplitsTheSame) {
+  // The published coordinates with and without "non_planar": "split": the
+  // same triangles in the same order, bit for bit; only the warning differs.
+  const std::filesystem::path file = PENUMBRA_SOURCE_DIR "/scenes/cornell-box.json";
+  const std::string shipped = readText(file);
+  const std::string key = ", \"non_planar\": \"split\"";
+  ASSERT_NE(shipped.find(key), std::string::npos) << "the red wall should state its split";
+  std::string unstated = shipped;
+  unstated.erase(unstated.find(key), key.size());
+  ASSERT_EQ(unstated.find("non_planar"), std::string::npos);
+
+  Diagnostics quiet, warned;
+  const Result<Scene> stated = parseScene(shipped, file, quiet);
+  const Result<Scene> plain = parseScene(unstated, file, warned);
+  ASSERT_TRUE(stated.ok() && plain.ok());
+  EXPECT_EQ(quiet.total(), 0u);
+  EXPECT_EQ(warned.total(), 1u);
+  ASSERT_EQ(warned.count("non-planar-polygon"), 1u);
+  const std::string warning = warned.summary().front();
   EXPECT_NE(warning.find("\"red_wall\""), std::string::npos) << warning;
   EXPECT_NE(warning.find("non-planar by 3.2"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("split into 2 planar triangles"), std::string::npos) << warning;
+
+  ASSERT_EQ(stated->polygons.size(), plain->polygons.size());
+  for (std::size_t i = 0; i < plain->polygons.size(); ++i) {
+    const Polygon &a = stated->polygons[i], &b = plain->polygons[i];
+    EXPECT_EQ(a.name, b.name) << i;
+    EXPECT_EQ(a.material, b.material) << i;
+    ASSERT_EQ(a.vertices.size(), b.vertices.size()) << i;
+    for (std::size_t v = 0; v < a.vertices.size(); ++v) EXPECT_EQ(a.vertices[v], b.vertices[v]) << i << " " << v;
+  }
+  EXPECT_EQ(stated->polygons[4].name, "red_wall");
+  EXPECT_EQ(stated->polygons[5].name, "red_wall");
+  EXPECT_EQ(stated->polygons[4].vertices.size(), 3u);
+}
+
+TEST(SceneLoader, NonPlanarSplitOnAPlanarQuadChangesNothing) {
+  Diagnostics d;
+  const Scene s = load(
+      sceneWith(R"({"type": "quad", "non_planar": "split", "vertices": )" + kUnitQuad + R"(, "material": "white"})"), d);
+  ASSERT_EQ(s.polygons.size(), 1u);
+  EXPECT_EQ(s.polygons[0].vertices.size(), 4u);
+  EXPECT_EQ(d.count("non-planar-polygon"), 0u);
 }
 
 TEST(SceneLoader, CornellBoxShowsRedOnTheLeftGreenOnTheRight) {
@@ -514,6 +560,10 @@ TEST(SceneLoader, SchemaListsTheLoadersKeys) {
                                                              "transmission", "ior", "absorption", "texture",
                                                              "checker"}));
   EXPECT_EQ(keysOf(defs["transform"]), (std::set<std::string>{"translate", "rotate", "scale", "matrix"}));
+  for (const char* polygon : {"quad", "polygon"})
+    EXPECT_EQ(keysOf(defs[polygon]),
+              (std::set<std::string>{"type", "name", "material", "transform", "vertices", "non_planar"}))
+        << polygon;
 }
 
 }  // namespace
