@@ -32,8 +32,12 @@ int runInfo(const std::string& file) {
 
   fmt::print("scene        {}\n", file);
   fmt::print("camera       {}x{}, fov_y {:.2f} deg\n", s.camera.width, s.camera.height, s.camera.fovY * 180.0f / kPi);
-  fmt::print("objects      {} polygons, {} analytic shapes, {} mesh instances of {} meshes\n", s.polygons.size(),
-             s.shapes.size(), s.meshInstances.size(), s.meshes.size());
+  std::size_t csgLeaves = 0;
+  for (const CsgTree& tree : s.csgs)
+    for (const CsgNode& node : tree.nodes) csgLeaves += node.isLeaf() ? 1 : 0;
+  fmt::print("objects      {} polygons, {} analytic shapes, {} CSG solids of {} leaves, {} mesh instances of {} "
+             "meshes\n",
+             s.polygons.size(), s.shapes.size(), s.csgs.size(), csgLeaves, s.meshInstances.size(), s.meshes.size());
   fmt::print("triangles    {} stored, {} seen through instances\n", s.uniqueTriangleCount(), s.instancedTriangleCount());
   fmt::print("lights       {} point, {} spot, {} directional, emitters {}\n", s.lights.points.size(),
              s.lights.spots.size(), s.lights.directionals.size(), s.hasEmitters() ? "yes" : "none");
