@@ -4,9 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include <fmt/format.h>
+
+#include "engine/terminal_line.h"
 
 namespace penumbra {
 
@@ -14,14 +15,6 @@ namespace {
 
 constexpr int kBarWidth = 30;
 constexpr std::int64_t kRedrawIntervalNs = 100'000'000;  // ten redraws a second keep a terminal calm
-
-/// "0:03", "12:40", "1:02:03".
-std::string clockTime(double seconds) {
-  const auto total = static_cast<std::int64_t>(std::llround(std::max(0.0, seconds)));
-  const std::int64_t h = total / 3600, m = (total / 60) % 60, s = total % 60;
-  if (h > 0) return fmt::format("{}:{:02}:{:02}", h, m, s);
-  return fmt::format("{}:{:02}", m, s);
-}
 
 /// Three significant digits or so, with k and M past ten thousand.
 std::string rate(double perSecond) {
@@ -35,6 +28,17 @@ std::string rate(double perSecond) {
 
 }  // namespace
 
+std::string clockTime(double seconds) {
+  const auto total = static_cast<std::int64_t>(std::llround(std::max(0.0, seconds)));
+  const std::int64_t h = total / 3600, m = (total / 60) % 60, s = total % 60;
+  if (h > 0) return fmt::format("{}:{:02}:{:02}", h, m, s);
+  return fmt::format("{}:{:02}", m, s);
+}
+
+std::string doneIn(double seconds) {
+  return seconds < 60.0 ? fmt::format("done in {:.1f} s", seconds) : "done in " + clockTime(seconds);
+}
+
 std::string formatProgressLine(std::string_view label, std::uint64_t done, std::uint64_t total, std::string_view unit,
                                double elapsedSeconds, bool final) {
   done = std::min(done, total);
@@ -46,8 +50,7 @@ std::string formatProgressLine(std::string_view label, std::uint64_t done, std::
   const bool timed = elapsedSeconds > 0.0;
   if (timed && done > 0) line += fmt::format("  {} {}/s", rate(double(done) / elapsedSeconds), unit);
   if (final) {
-    line += elapsedSeconds < 60.0 ? fmt::format("  done in {:.1f} s", elapsedSeconds)
-                                  : fmt::format("  done in {}", clockTime(elapsedSeconds));
+    line += "  " + doneIn(elapsedSeconds);
   } else if (timed && done > 0) {
     line += "  ETA " + clockTime(elapsedSeconds * double(total - done) / double(done));
   } else {
@@ -69,7 +72,7 @@ Progress::~Progress() {
   std::lock_guard<std::mutex> lock(drawMutex_);
   if (finished_ || !enabled_) return;
   finished_ = true;
-  if (lastDrawNs_.load(std::memory_order_relaxed) != 0) std::fputs("\n", stderr);
+  if (lastDrawNs_.load(std::memory_order_relaxed) != 0) abandonTransientLine();
 }
 
 bool Progress::stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
@@ -101,9 +104,10 @@ void Progress::draw(bool final) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const std::string line =
       formatProgressLine(label_, done_.load(std::memory_order_relaxed), total_, unit_, elapsed, final);
-  // \r returns to the line's start and ESC[K clears what a longer line left.
-  std::fprintf(stderr, "\r%s\x1b[K%s", line.c_str(), final ? "\n" : "");
-  std::fflush(stderr);
+  if (final)
+    finishTransientLine(line);
+  else
+    drawTransientLine(line);
 }
 
 }  // namespace penumbra

@@ -1,7 +1,9 @@
 #pragma once
 // Progress of long work: a bar with percent, rate and time left on a
 // terminal (stderr), nothing at all when stderr is not a terminal. Safe to
-// advance from many threads; redraws at most ten times a second.
+// advance from many threads; redraws at most ten times a second, on the
+// terminal's transient line (engine/terminal_line.h), so that messages
+// logged meanwhile are not written into the bar.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -10,6 +12,11 @@
 #include <string_view>
 
 namespace penumbra {
+
+/// "0:03", "12:40", "1:02:03": times left and taken, as progress displays show them.
+std::string clockTime(double seconds);
+/// "done in 12.3 s", or "done in 1:02:05" past a minute.
+std::string doneIn(double seconds);
 
 /// The bar's text, "render  [#######.....]  62%  1520 tiles/s  ETA 0:03",
 /// or with `final` "render  [############]  100%  1520 tiles/s  done in 12.3 s".
