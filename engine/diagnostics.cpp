@@ -18,6 +18,10 @@ static std::string composeMessage(const SourceLocation& where, const std::string
   return m;
 }
 
+static std::string summaryLine(const std::string& first, std::size_t count) {
+  return count > 1 ? first + " (" + std::to_string(count) + " times)" : first;
+}
+
 InputError::InputError(const SourceLocation& where, const std::string& what, const std::string& fix)
     : std::runtime_error(composeMessage(where, what, fix)), where_(where) {}
 
@@ -26,16 +30,14 @@ void Diagnostics::warn(const std::string& key, const std::string& message) {
   if (inserted) {
     it->second.first = message;
     order_.push_back(key);
+    if (reporting_ == Reporting::AsTheyArise) spdlog::warn("{}", message);
   }
   ++it->second.count;
 }
 
 std::vector<std::string> Diagnostics::summary() const {
   std::vector<std::string> lines;
-  for (const std::string& key : order_) {
-    const Entry& e = entries_.at(key);
-    lines.push_back(e.count > 1 ? e.first + " (" + std::to_string(e.count) + " times)" : e.first);
-  }
+  for (const std::string& key : order_) lines.push_back(summaryLine(entries_.at(key).first, entries_.at(key).count));
   return lines;
 }
 
@@ -51,7 +53,11 @@ std::size_t Diagnostics::total() const {
 }
 
 void Diagnostics::flush() {
-  for (const std::string& line : summary()) spdlog::warn("{}", line);
+  for (const std::string& key : order_) {
+    const Entry& e = entries_.at(key);
+    if (reporting_ == Reporting::AsTheyArise && e.count == 1) continue;  // printed when it arose
+    spdlog::warn("{}", summaryLine(e.first, e.count));
+  }
   entries_.clear();
   order_.clear();
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Graded diagnostics: an InputError stops the load with one message naming
 // the place and the fix; warnings let the run go on and are printed once per
-// kind with a count ("dropped 12 zero-area triangles").
+// kind with a count ("dropped 12 zero-area triangles"), at the end or, for
+// the CLI, as they arise (Diagnostics::Reporting).
 #include <cstddef>
 #include <map>
 #include <stdexcept>
@@ -30,13 +31,26 @@ class InputError : public std::runtime_error {
 
 class Diagnostics {
  public:
+  /// When warnings reach the logger.
+  enum class Reporting {
+    /// All at flush(): for callers that read, count or print them themselves.
+    AtFlush,
+    /// A kind's first warning at once, while the work that raised it is still
+    /// running (a long solve's user sees it then, not a minute later); flush()
+    /// then prints only the counts of kinds that repeated.
+    AsTheyArise,
+  };
+
+  explicit Diagnostics(Reporting reporting = Reporting::AtFlush) : reporting_(reporting) {}
+
   /// Records a warning of kind `key`; the first message of a kind is kept, later ones only counted.
   void warn(const std::string& key, const std::string& message);
   /// One line per kind, with "(N times)" when it repeated.
   std::vector<std::string> summary() const;
   std::size_t count(const std::string& key) const;
   std::size_t total() const;
-  /// Prints the summary through the logger, once, and forgets it.
+  /// Prints through the logger, once, what has not been printed yet (AtFlush:
+  /// the summary; AsTheyArise: the lines of kinds that repeated), and forgets it.
   void flush();
 
  private:
@@ -44,6 +58,7 @@ class Diagnostics {
     std::string first;
     std::size_t count = 0;
   };
+  Reporting reporting_;
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;
 };
