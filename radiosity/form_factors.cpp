@@ -25,12 +25,14 @@ Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(const std::string
   return Error{"unknown form-factor method '" + name + "'; use hemicube, raycast or analytic"};
 }
 
-FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters) {
+FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,
+                                         const WorkDone& rowsDone) {
   FormFactorMatrix f(n);
   tbb::combinable<FormFactorCounters> perThread;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& rows) {
     FormFactorCounters& local = perThread.local();
     for (std::size_t i = rows.begin(); i != rows.end(); ++i) method.computeRow(i, f.row(i), local);
+    if (rowsDone) rowsDone(rows.size());
   });
   perThread.combine_each([&](const FormFactorCounters& c) { counters += c; });
   return f;

@@ -18,6 +18,7 @@
 // matrix (rows in parallel) and feeds progressive refinement one row at a time.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -95,8 +96,13 @@ std::unique_ptr<FormFactorMethod> makeAnalyticFormFactors(const RadiosityMesh& m
 std::unique_ptr<FormFactorMethod> makeHemicubeFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 std::unique_ptr<FormFactorMethod> makeRaycastFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 
-/// Every row, in parallel with TBB.
-FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters);
+/// Told, from the worker threads, how many more rows (or elements) are done:
+/// what a progress display advances by.
+using WorkDone = std::function<void(std::size_t count)>;
+
+/// Every row, in parallel with TBB; `rowsDone` (when set) hears of every row once.
+FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,
+                                         const WorkDone& rowsDone = {});
 
 /// Patch-to-patch form factor from element ones: F_PQ = sum_{i in P} A_i sum_{j in Q} F_ij / A_P.
 double patchFormFactor(const RadiosityMesh& mesh, const FormFactorMatrix& f, std::size_t p, std::size_t q);

@@ -67,7 +67,7 @@ class OpenAreaRows final : public FormFactorMethod {
 }  // namespace
 
 std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
-                                  std::uint64_t seed) {
+                                  std::uint64_t seed, const WorkDone& elementsDone) {
   std::vector<double> fraction(mesh.size(), 1.0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t e = r.begin(); e < r.end(); ++e) {
@@ -91,6 +91,7 @@ std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& 
         }
       fraction[e] = total > 0.0 ? open / total : 1.0;
     }
+    if (elementsDone) elementsDone(r.size());
   });
   return fraction;
 }

@@ -42,8 +42,9 @@ class EmbreeScene;
 /// under a one-sided canopy still sees past its edges and counts as open.
 inline constexpr int kOpenAreaPoints = 64;  // 8 x 8 strata per element
 inline constexpr int kOpenAreaRays = 16;    // 4 x 4 strata per point
+/// `elementsDone` (when set) hears of every element once, from the worker threads.
 std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
-                                  std::uint64_t seed);
+                                  std::uint64_t seed, const WorkDone& elementsDone = {});
 
 /// Row i divided by d = min(1, max(f_i, sum_j F_ij)), returned: by the open
 /// fraction, except that a row is not raised above a sum of 1 (where the

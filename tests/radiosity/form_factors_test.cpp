@@ -4,6 +4,7 @@
 // regression in accuracy fails.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -138,6 +139,31 @@ TEST(RaycastFormFactors, PerpendicularRectangles) {
   perpendicularRectangles({raycast(0.25, 64), {1e-1, 8e-2, 3e-2}});
 }
 TEST(RaycastFormFactors, CoaxialDisks) { coaxialDisks({raycast(2.0, 64), {5e-3, 1e-3, 1e-4}}); }
+
+// What a progress bar is advanced by: every row once, from whichever thread
+// computed it, and the matrix the same as without a listener.
+TEST(FormFactorMatrix, RowsDoneCountsEveryRowOnce) {
+  RadiosityMesh mesh;
+  MeshingLimits limits;
+  limits.maxElementEdge = 0.125;
+  addPolygonPatch(mesh, floorSquare(1), 0, 0, limits);
+  addPolygonPatch(mesh, ceilingSquare(1, 1), 0, 1, limits);
+  ASSERT_EQ(mesh.size(), 128u);
+  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod("analytic", mesh, FormFactorOptions{});
+  ASSERT_TRUE(method.ok());
+  std::atomic<std::size_t> rows{0}, calls{0};
+  FormFactorCounters counted, plain;
+  const FormFactorMatrix f = computeFormFactorMatrix(*method.value(), mesh.size(), counted, [&](std::size_t done) {
+    EXPECT_GT(done, 0u);
+    rows += done;
+    ++calls;
+  });
+  EXPECT_EQ(rows.load(), mesh.size());
+  EXPECT_GE(calls.load(), 1u);
+  const FormFactorMatrix reference = computeFormFactorMatrix(*method.value(), mesh.size(), plain);
+  for (std::size_t i = 0; i < mesh.size(); ++i)
+    for (std::size_t j = 0; j < mesh.size(); ++j) ASSERT_EQ(f(i, j), reference(i, j)) << i << " " << j;
+}
 
 }  // namespace
 }  // namespace penumbra

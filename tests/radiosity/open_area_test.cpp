@@ -2,6 +2,7 @@
 // restricted to it, and the furnace that shows why (radiosity/open_area.h).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 
 #include "radiosity/open_area.h"
@@ -85,8 +86,11 @@ TEST(OpenArea, OpenFractionsAreTheSharesOutsideTheBlock) {
   const RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(scene.radiosity), diagnostics);
   Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
   ASSERT_TRUE(embree.ok());
-  const std::vector<double> open = openFractions(mesh, *embree.value(), visibilityMargin(scene), 1);
+  std::atomic<std::size_t> counted{0};
+  const std::vector<double> open = openFractions(mesh, *embree.value(), visibilityMargin(scene), 1,
+                                                 [&counted](std::size_t done) { counted += done; });
   ASSERT_EQ(open.size(), mesh.size());
+  EXPECT_EQ(counted.load(), mesh.size());  // what a progress bar over the elements is advanced by
   int partly = 0;
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     const Element& e = mesh.elements[i];
