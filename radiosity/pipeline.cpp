@@ -7,12 +7,15 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/progress.h"
+#include "engine/status_line.h"
 #include "radiosity/adaptive.h"
 #include "radiosity/embree_visibility.h"
 #include "radiosity/gpu_form_factors.h"
 #include "radiosity/gpu_solver.h"
 #include "radiosity/memory.h"
 #include "radiosity/open_area.h"
+#include "radiosity/solve_status.h"
 
 namespace penumbra {
 namespace {
@@ -102,7 +105,10 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       own = std::move(built.value());
     }
     const EmbreeVisibility& tracer = visibility ? *visibility : *own;
-    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed);
+    Progress progress("open area", n, "elements", options.showProgress);
+    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed,
+                         [&progress](std::size_t done) { progress.advance(done); });
+    progress.finish();
     stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
     stats.set("mesh.open_area_seconds", since(start));
   }
@@ -128,7 +134,17 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   SolveOptions solve;
   solve.tolerance = settings.tolerance;
   solve.maxIterations = settings.maxIterations;
-  solve.onIteration = options.onIteration;
+  // The caller's callback, then the status line; without a dense F (rows on
+  // demand) Southwell's residual is a bound.
+  const auto reportingTo = [&](StatusLine& status, bool residualIsBound) {
+    SolveOptions withStatus = solve;
+    withStatus.onIteration = [&options, &status, tolerance = settings.tolerance,
+                              residualIsBound](const IterationReport& report) {
+      if (options.onIteration) options.onIteration(report);
+      status.update(formatSolveStatus(report, tolerance, residualIsBound));
+    };
+    return withStatus;
+  };
   stats.set("solver.name", settings.solver);
 
   Result<Solution> solved = Error{""};
@@ -148,7 +164,9 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
       stats.set("bvh.triangles", std::int64_t(figures.triangles));
     } else {
-      f = computeFormFactorMatrix(*method, n, counters);
+      Progress progress("form factors", n, "rows", options.showProgress);
+      f = computeFormFactorMatrix(*method, n, counters, [&progress](std::size_t rows) { progress.advance(rows); });
+      progress.finish();
     }
     if (!open.empty()) restrictToOpenArea(f, open, result.system.area);
     recordOpenArea();
@@ -161,8 +179,11 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     result.checks = checks;
     stats.set("solver.storage", std::string("dense"));
     start = std::chrono::steady_clock::now();
-    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, solve, options.gpu, &stats)
-                                      : runSolver(settings.solver, result.system, f, solve);
+    StatusLine status("solve", options.showProgress);
+    const SolveOptions reporting = reportingTo(status, false);
+    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, reporting, options.gpu, &stats)
+                                      : runSolver(settings.solver, result.system, f, reporting);
+    status.finish();
     stats.set("solver.seconds", since(start));
     if (solved) {
       const EnergyBalance balance = energyBalance(result.system, f, solved->radiosity);
@@ -184,7 +205,9 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     recordOpenArea();
     if (!open.empty()) method = restrictToOpenArea(std::move(method), open);
     OnDemandColumns columns(*method, result.system.area);
-    solved = solveSouthwell(result.system, columns, solve);
+    StatusLine status("solve", options.showProgress);
+    solved = solveSouthwell(result.system, columns, reportingTo(status, true));
+    status.finish();
     const double seconds = since(start);
     stats.set("solver.seconds", seconds);
     recordCounters(stats, columns.counters(), seconds);

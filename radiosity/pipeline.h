@@ -33,6 +33,10 @@ struct RadiosityOptions {
   bool measureBandwidth = false;
   /// Called after every solver iteration.
   std::function<void(const IterationReport&)> onIteration;
+  /// Progress on stderr while it is a terminal: the open-area and form-factor
+  /// bars (rows done, rate, time left) and the solve's status line (iteration,
+  /// residual against the tolerance). Off for library callers unless asked.
+  bool showProgress = false;
   /// Solve on this mesh instead of meshing the scene (adaptive subdivision's
   /// passes); the scene still gives materials and visibility.
   const RadiosityMesh* mesh = nullptr;

@@ -42,7 +42,8 @@ Result<SharedRadiosity> solveForRender(const RenderContext& context, bool keepMa
   options.settings = context.scene->radiosity;
   options.seed = context.settings.seed;
   options.keepMatrix = keepMatrix;
-  Diagnostics diagnostics;
+  options.showProgress = context.showProgress;
+  Diagnostics diagnostics(Diagnostics::Reporting::AsTheyArise);
   Result<RadiosityResult> solved = solveRadiosity(*context.scene, options, diagnostics);
   diagnostics.flush();
   if (!solved) return Error{"radiosity pass: " + solved.error().message};

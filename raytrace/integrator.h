@@ -49,6 +49,9 @@ struct RenderContext {
   std::uint32_t samplesPerPixel;  // settings.spp rounded up to a square
   /// Set by the hybrid integrator for the Whitted tracer it wraps; null otherwise.
   const IndirectDiffuse* indirectDiffuse = nullptr;
+  /// RenderOptions::showProgress, for integrators whose prepare() is long
+  /// work of its own (radiosity's solve) to show progress as the tiles do.
+  bool showProgress = false;
 };
 
 struct TileContext {

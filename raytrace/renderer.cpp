@@ -79,8 +79,9 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     stats.set("scene.area_lights", std::int64_t(areaLights.size()));
 
     const CameraFrame camera(scene.camera);
-    const RenderContext context{&scene, &embree, &areaLights, &camera, &filter.value(), settings,
-                                squareSampleCount(settings.spp)};
+    RenderContext context{&scene, &embree, &areaLights, &camera, &filter.value(), settings,
+                          squareSampleCount(settings.spp)};
+    context.showProgress = options.showProgress;
     if (Status s = integrator.prepare(context, stats); !s) {
       failure = s;
       return;

@@ -106,6 +106,30 @@ TEST(RadiosityCommand, AdaptiveSubdivisionReportsWhatEachPassAdded) {
   EXPECT_LE(cappedStats["mesh"]["elements"].get<std::int64_t>(), initial + 10);
 }
 
+// A warning raised while the solve runs is printed then, not after the
+// minutes the rest of the solve takes: the infinite plane is skipped when the
+// first mesh is built, before the first adaptive pass reports.
+TEST(RadiosityCommand, WarningsArePrintedWhenTheyArise) {
+  TempDir dir("radiosity-warn-early");
+  std::string scene = readText(sourcePath("scenes/cornell-box.json"));
+  const std::string objects = "\"objects\": [";
+  ASSERT_NE(scene.find(objects), std::string::npos);
+  scene.insert(scene.find(objects) + objects.size(),
+               R"({ "type": "plane", "name": "ground", "point": [0, -10, 0], "material": "white" },)");
+  std::ofstream(dir / "with-plane.json") << scene;
+  CliResult r = runCli("radiosity " + (dir / "with-plane.json").string() +
+                       " --hemicube-resolution 32 --max-element-area 20000 -q --adaptive-threshold 0.2 "
+                       "--adaptive-passes 1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string warning = "penumbra: warning: radiosity: plane 'ground' is infinite";
+  const std::size_t warned = r.output.find(warning), pass = r.output.find("adaptive pass 1:");
+  ASSERT_NE(warned, std::string::npos) << r.output;
+  ASSERT_NE(pass, std::string::npos) << r.output;
+  EXPECT_LT(warned, pass) << r.output;
+  // Printed once: flush() at the end repeats only kinds that came again.
+  EXPECT_EQ(r.output.find(warning, warned + 1), std::string::npos) << r.output;
+}
+
 TEST(RadiosityCommand, OutputImageShowsTheSolution) {
   TempDir dir("radiosity-image");
   CliResult r = runCli("radiosity " + sourcePath("scenes/cornell-box.json") +

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/progress.h"
 #include "engine/scene_loader.h"
 #include "radiosity/pipeline.h"
 
@@ -182,6 +183,34 @@ TEST(Pipeline, DenseMatrixTooLargeIsRefusedOrSolvedOnDemand) {
   EXPECT_EQ(onDemand->stats.number("form_factors.negative", -1.0), 0.0);
   EXPECT_EQ(onDemand->stats.number("form_factors.not_finite", -1.0), 0.0);
   EXPECT_LE(onDemand->stats.number("form_factors.max_row_sum", 2.0), 1.0 + 1e-6);
+}
+
+// Progress wraps the solver's callback to feed the status line: the
+// caller's own callback must still hear of every iteration, on the dense
+// path and on the rows-on-demand one, and nothing is drawn off a terminal.
+TEST(Pipeline, ShowProgressKeepsTheCallersIterationReportsAndDrawsNothingOffATerminal) {
+  if (Progress::stderrIsTerminal()) GTEST_SKIP() << "stderr is a terminal here";
+  const Scene scene = cornellBox();
+  for (const bool onDemand : {false, true}) {
+    Diagnostics diagnostics;
+    RadiosityOptions o = coarse("hemicube", onDemand ? "southwell" : "jacobi");
+    o.settings.hemicubeResolution = 32;
+    o.settings.tolerance = 1e-6;
+    o.keepMatrix = false;
+    if (onDemand) o.availableBytes = 1000.0;
+    o.showProgress = true;
+    std::vector<int> heard;
+    o.onIteration = [&heard](const IterationReport& report) { heard.push_back(report.iteration); };
+    testing::internal::CaptureStderr();
+    Result<RadiosityResult> r = solveRadiosity(scene, o, diagnostics);
+    const std::string written = testing::internal::GetCapturedStderr();
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->solution.residualIsBound, onDemand);
+    EXPECT_EQ(written.find('\r'), std::string::npos) << "a progress line was drawn: " << written;
+    ASSERT_EQ(heard.size(), r->solution.reports.size()) << (onDemand ? "on demand" : "dense");
+    for (std::size_t k = 0; k < heard.size(); ++k) EXPECT_EQ(heard[k], r->solution.reports[k].iteration);
+    EXPECT_EQ(heard.back(), r->solution.iterations);
+  }
 }
 
 }  // namespace

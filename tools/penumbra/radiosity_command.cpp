@@ -11,6 +11,7 @@
 #include "engine/atomic_file.h"
 #include "engine/diagnostics.h"
 #include "engine/image_io.h"
+#include "engine/progress.h"
 #include "engine/scene_loader.h"
 #include "radiosity/display.h"
 #include "radiosity/gpu_solver.h"
@@ -64,7 +65,8 @@ void applyOverrides(const RadiosityArgs& a, RadiositySettings& s) {
 }
 
 int runRadiosity(const RadiosityArgs& a) {
-  Diagnostics diagnostics;
+  // A solve can run for minutes: a warning is worth seeing when it arises.
+  Diagnostics diagnostics(Diagnostics::Reporting::AsTheyArise);
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
   if (!loaded) {
     diagnostics.flush();
@@ -78,6 +80,7 @@ int runRadiosity(const RadiosityArgs& a) {
   options.seed = a.seed.value_or(scene.render.seed);
   options.keepMatrix = !a.matrixFile.empty();
   options.measureBandwidth = true;
+  options.showProgress = !a.quiet && Progress::stderrIsTerminal();
   options.device = a.device;
   options.gpu.precision = parseMatrixPrecision(a.matrixPrecision).value_or(cuda::MatrixPrecision::Float);
   options.gpu.gpus = a.gpus;
@@ -100,7 +103,7 @@ int runRadiosity(const RadiosityArgs& a) {
     // with the scene's render settings, over this solution (not owned here).
     RenderOptions renderOptions;
     renderOptions.settings = scene.render;
-    renderOptions.showProgress = false;
+    renderOptions.showProgress = options.showProgress;
     Result<RenderOutput> shown = renderRadiositySolution(scene, SharedRadiosity(&r, [](const RadiosityResult*) {}), renderOptions);
     if (!shown) return reportError(shown.error().message);
     const Image& image = shown->image;
@@ -179,7 +182,7 @@ Runner addRadiosityCommand(CLI::App& app) {
   cmd->add_option("--matrix", args->matrixFile, "Write the nonzero form factors as CSV: i,j,f");
   cmd->add_option("-o,--output", args->imageFile, "Write the solution as the camera sees it (radiance B/pi, Gouraud-shaded); the format follows the extension");
   cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary and no progress display");
   return [args] { return runRadiosity(*args); };
 }
 
