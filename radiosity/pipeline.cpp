@@ -84,6 +84,14 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   stats.set("mesh.elements", std::int64_t(n));
   stats.set("mesh.vertices", std::int64_t(result.mesh.vertices.size()));
   if (n == 0) return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
+  // Before the open-area strata and the BVH: a dense F that cannot fit is
+  // known from n alone, and on a large mesh those take a minute.
+  const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
+  const Status fits = checkDenseFormFactorsFit(n, available);
+  if (!fits.ok() && (settings.solver != "southwell" || options.keepMatrix)) {
+    const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
+    return Error{fits.message() + why};
+  }
 
   std::unique_ptr<EmbreeVisibility> visibility;
   if ((settings.formFactors == "analytic" || settings.formFactors == "raycast") && !gpuFormFactors) {
@@ -128,8 +136,6 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   std::unique_ptr<FormFactorMethod> method = std::move(made.value());
   stats.set("form_factors.method", settings.formFactors);
 
-  const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
-  const Status fits = checkDenseFormFactorsFit(n, available);
   stats.set("form_factors.dense_bytes", FormFactorMatrix::bytesFor(n));
   SolveOptions solve;
   solve.tolerance = settings.tolerance;
@@ -194,10 +200,6 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     }
     if (options.keepMatrix) result.formFactors = std::move(f);
   } else {
-    if (settings.solver != "southwell" || options.keepMatrix) {
-      const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
-      return Error{fits.message() + why};
-    }
     spdlog::info("dense F would not fit; progressive refinement computes rows on demand ({} elements)", n);
     stats.set("solver.storage", std::string("rows on demand"));
     start = std::chrono::steady_clock::now();
