@@ -225,7 +225,7 @@ Result<RadiosityResult> solveRadiosityAdaptive(const Scene& scene, const Radiosi
                                                Diagnostics& diagnostics) {
   const RadiositySettings& settings = options.settings;
   const auto start = std::chrono::steady_clock::now();
-  RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
+  RadiosityMesh mesh = meshForSolve(scene, options, diagnostics);
   RadiosityOptions passOptions = options;
   passOptions.mesh = &mesh;
   Result<RadiosityResult> solved = solveRadiosity(scene, passOptions, diagnostics);

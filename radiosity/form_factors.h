@@ -18,7 +18,6 @@
 // matrix (rows in parallel) and feeds progressive refinement one row at a time.
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -95,10 +94,6 @@ Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(const std::string
 std::unique_ptr<FormFactorMethod> makeAnalyticFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 std::unique_ptr<FormFactorMethod> makeHemicubeFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 std::unique_ptr<FormFactorMethod> makeRaycastFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
-
-/// Told, from the worker threads, how many more rows (or elements) are done:
-/// what a progress display advances by.
-using WorkDone = std::function<void(std::size_t count)>;
 
 /// Every row, in parallel with TBB; `rowsDone` (when set) hears of every row once.
 FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,

@@ -241,7 +241,8 @@ void addPolygonPatch(RadiosityMesh& mesh, const std::vector<DVec3>& vertices, Ma
   endPatch(mesh, patch);
 }
 
-RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics) {
+RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics,
+                                 const WorkDone& solidsDone) {
   RadiosityMesh mesh;
   for (std::size_t p = 0; p < scene.polygons.size(); ++p) {
     const Polygon& polygon = scene.polygons[p];
@@ -270,7 +271,7 @@ RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits
       endPatch(mesh, patch);
     }
   }
-  addSolidPatches(mesh, scene, limits, diagnostics);
+  addSolidPatches(mesh, scene, limits, diagnostics, solidsDone);
   return mesh;
 }
 

@@ -12,6 +12,7 @@
 // analytic shapes and the CSG solids, each facet in order (mesher_solids.h).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -90,9 +91,16 @@ struct GridCounts {
 GridCounts quadGridCounts(const std::array<DVec3, 4>& corners, const MeshingLimits& limits);
 std::uint32_t triangleGridCount(const std::array<DVec3, 3>& corners, const MeshingLimits& limits);
 
+/// Told, from the threads doing the work, how many more items (rows,
+/// elements, solids) are done: what a progress display advances by.
+using WorkDone = std::function<void(std::size_t count)>;
+
 /// Meshes every polygon and mesh triangle of the scene, then its analytic
 /// shapes and CSG solids (mesher_solids.h; planes skipped with a warning).
-RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics);
+/// `solidsDone` (when set) hears of each of Scene::shapes and Scene::csgs
+/// once: finely tessellated CSG solids are where meshing takes seconds.
+RadiosityMesh buildRadiosityMesh(const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics,
+                                 const WorkDone& solidsDone = {});
 
 /// Appends one polygon as a patch; exposed so tests can build meshes without a Scene.
 void addPolygonPatch(RadiosityMesh& mesh, const std::vector<DVec3>& vertices, MaterialId material,

@@ -30,7 +30,11 @@ double tessellationTolerance(const Bounds3& bounds, const MeshingLimits& limits)
   return kDefaultRelativeTessellation * (size > 0.0 ? size : 1.0);
 }
 
-void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics) {
+void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics,
+                     const WorkDone& solidsDone) {
+  const auto done = [&solidsDone] {
+    if (solidsDone) solidsDone(1);
+  };
   for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
     const ShapeInstance& s = scene.shapes[i];
     if (s.shape.kind == ShapeKind::Plane) {
@@ -38,6 +42,7 @@ void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimit
                        fmt::format("radiosity: plane '{}' is infinite, so it has no patches; it is ignored by the "
                                    "radiosity solution (use a quad or polygon for a floor)",
                                    s.name));
+      done();
       continue;
     }
     const Bounds3 world = s.worldFromObject.bounds(shapeBounds(s.shape));
@@ -50,6 +55,7 @@ void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimit
         tessellate(s.shape, tessellationTolerance(world, limits) / stretch, s.material, Bounds3());
     transformPolygons(facets, s.worldFromObject);
     addFacets(mesh, facets, PatchSource::Shape, std::uint32_t(i), limits);
+    done();
   }
   for (std::size_t i = 0; i < scene.csgs.size(); ++i) {
     const CsgTree& tree = scene.csgs[i];
@@ -58,9 +64,11 @@ void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimit
       diagnostics.warn("radiosity.csg", fmt::format("radiosity: CSG object '{}' could not be meshed ({}); it is "
                                                     "ignored by the radiosity solution",
                                                     tree.name, facets.error().message));
+      done();
       continue;
     }
     addFacets(mesh, facets.value(), PatchSource::Csg, std::uint32_t(i), limits);
+    done();
   }
 }
 

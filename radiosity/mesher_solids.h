@@ -23,7 +23,8 @@ double tessellationTolerance(const Bounds3& bounds, const MeshingLimits& limits)
 /// Appends Scene::shapes' patches (PatchSource::Shape, object = shape index)
 /// and then Scene::csgs' (PatchSource::Csg, object = tree index); triangle is
 /// the facet's index within its solid. A tree that can not be meshed is
-/// skipped with a warning naming it.
-void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics);
+/// skipped with a warning naming it. `solidsDone` hears of each shape and tree once.
+void addSolidPatches(RadiosityMesh& mesh, const Scene& scene, const MeshingLimits& limits, Diagnostics& diagnostics,
+                     const WorkDone& solidsDone = {});
 
 }  // namespace penumbra

@@ -76,7 +76,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   RadiosityResult result;
   Stats& stats = result.stats;
   auto start = std::chrono::steady_clock::now();
-  result.mesh = options.mesh ? *options.mesh : buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
+  result.mesh = options.mesh ? *options.mesh : meshForSolve(scene, options, diagnostics);
   result.system = makeSystem(result.mesh, scene);
   const std::size_t n = result.mesh.size();
   stats.set("mesh.seconds", since(start));
@@ -246,6 +246,16 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   }
   stats.set("device", options.device);
   return result;
+}
+
+RadiosityMesh meshForSolve(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
+  const std::size_t solids = scene.shapes.size() + scene.csgs.size();
+  // Polygons and meshes take milliseconds; only solids are tessellated.
+  Progress progress("mesh", solids, "solids", options.showProgress && solids > 0);
+  RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(options.settings), diagnostics,
+                                          [&progress](std::size_t done) { progress.advance(done); });
+  progress.finish();
+  return mesh;
 }
 
 EnergyBalance energyBalance(const RadiositySystem& system, const FormFactorMatrix& f, std::span<const DVec3> b) {

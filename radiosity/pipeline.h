@@ -65,6 +65,10 @@ struct RadiosityResult {
 /// solves again (radiosity/adaptive.h).
 Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
 
+/// The mesh solveRadiosity solves on when given none: the scene's with the
+/// settings' limits, with a bar over its solids when options.showProgress.
+RadiosityMesh meshForSolve(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
+
 /// Power balance of a solution, per channel (W when the scene is in metres):
 /// emitted = absorbed + escaped when F is reciprocal and the solve exact.
 struct EnergyBalance {

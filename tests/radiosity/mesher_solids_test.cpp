@@ -97,6 +97,21 @@ Scene boxWithCavity(double r, Material box, Material cavity) {
   return scene;
 }
 
+// What the meshing bar is advanced by: each shape and tree once, the
+// skipped plane included, so the bar ends at its total.
+TEST(MesherSolids, SolidsDoneCountsEveryShapeAndTreeOnce) {
+  Scene scene = boxWithCavity(0.5, Material{}, Material{});
+  scene.shapes.push_back({Sphere{Vec3(3, 0, 0), 1.0f}, {}, 0, "ball"});
+  scene.shapes.push_back({Plane{Vec3(0, 1, 0), -2.0f}, {}, 0, "floor"});
+  scene.polygons.push_back({{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, 0, "not a solid"});
+  Diagnostics diagnostics;
+  std::size_t done = 0;
+  const RadiosityMesh mesh =
+      buildRadiosityMesh(scene, MeshingLimits{}, diagnostics, [&done](std::size_t count) { done += count; });
+  EXPECT_EQ(done, 3u);  // two shapes and one tree
+  EXPECT_GT(mesh.size(), 1u);
+}
+
 TEST(MesherSolids, CsgAreaAndMaterialsPerSurface) {
   const double r = 0.6, tolerance = 0.004;
   const Scene scene = boxWithCavity(r, Material{}, Material{});
