@@ -4,6 +4,7 @@
 // world space; analytic shapes keep their parameters with the composed
 // transform; meshes go through MeshLibrary for instancing.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "engine/mesh_import.h"
 #include "engine/polygon_triangulate.h"
@@ -18,6 +19,44 @@ namespace {
 // best-fit plane make it non-planar: well above float rounding (1e-7), well
 // below anything a radiosity patch could absorb.
 constexpr double kPlanarityTolerance = 1e-4;
+
+/// Edges {i, j} of `vertex` (numbered as in the file) cross: a bow-tie or figure-eight.
+[[noreturn]] void failCrossingEdges(const std::array<std::size_t, 2>& edges, const std::vector<std::size_t>& vertex,
+                                    const Node& node, const char* kind) {
+  const std::size_t n = vertex.size();
+  const auto edge = [&](std::size_t e) { return fmt::format("{} to {}", vertex[e], vertex[(e + 1) % n]); };
+  std::string fix = "list the vertices in order around the boundary, counter-clockwise seen from the front";
+  // In a quad the crossing edges are opposite; swapping the two vertices
+  // between them untwists it.
+  if (n == 4) {
+    const std::size_t a = vertex[(edges[0] + 1) % n], b = vertex[edges[1]];
+    fix += fmt::format(" (here: swap vertices {} and {})", std::min(a, b), std::max(a, b));
+  }
+  node.fail(fmt::format("the {}'s edges cross each other: the edge from vertex {} crosses the edge from vertex {} "
+                        "(counting from 0), a bow-tie or figure-eight shape",
+                        kind, edge(edges[0]), edge(edges[1])),
+            fix);
+}
+
+/// A quad's or polygon's vertices in world space, as the loader takes them in.
+struct PolygonVertices {
+  std::vector<Vec3> points;
+  std::vector<std::size_t> fileIndex;  // each point's place in the file's list, so messages number them as it does
+  bool splitIsIntended = false;        // "non_planar": "split": the file knows it is non-planar
+};
+
+/// A quad's or polygon's "non_planar": absent, or "split", the one thing the loader does with a non-planar one.
+bool readSplitIsIntended(const ObjectReader& r, const char* kind) {
+  const auto value = r.get("non_planar");
+  if (!value) return false;
+  const std::string written = readString(*value);
+  if (written != "split")
+    value->fail(fmt::format("unknown value \"{}\"", written),
+                fmt::format("the only accepted value is \"split\" (a non-planar {} is split into planar triangles, "
+                            "and the key says that is intended, so no warning); leave the key out to be warned",
+                            kind));
+  return true;
+}
 
 struct Context {
   Transform worldFromParent;
@@ -40,7 +79,7 @@ class ObjectWalker {
   void readObject(const Node& node, const Context& context);
   void readPolygon(const ObjectReader& r, const Transform& world, MaterialId material, const std::string& name,
                    bool quad);
-  void addPolygon(std::vector<Vec3> vertices, MaterialId material, const std::string& name, const Node& node,
+  void addPolygon(PolygonVertices vertices, MaterialId material, const std::string& name, const Node& node,
                   const char* kind);
   Shape readShape(const ObjectReader& r, const std::string& type);
   void readCsg(const Node& node, const Context& context);
@@ -83,7 +122,7 @@ void ObjectWalker::readObject(const Node& node, const Context& context) {
   // Every object takes type, name, material and transform besides its own keys.
   const ObjectReader r = [&] {
     if (type == "quad" || type == "polygon")
-      return ObjectReader(node, "a " + type, {"type", "name", "material", "transform", "vertices"});
+      return ObjectReader(node, "a " + type, {"type", "name", "material", "transform", "vertices", "non_planar"});
     if (type == "sphere") return ObjectReader(node, "a sphere", {"type", "name", "material", "transform", "center", "radius"});
     if (type == "box") return ObjectReader(node, "a box", {"type", "name", "material", "transform", "min", "max"});
     if (type == "cylinder")
@@ -136,43 +175,60 @@ void ObjectWalker::readPolygon(const ObjectReader& r, const Transform& world, Ma
   const std::size_t count = requireArray(list, quad ? 4 : 3, "vertices [x, y, z]");
   if (quad && count != 4)
     list.fail(fmt::format("a quad has exactly 4 vertices, got {}", count), "use \"type\": \"polygon\" for more");
-  std::vector<Vec3> vertices;
-  vertices.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) vertices.push_back(world.point(readVec3(list.element(i))));
+  const char* kind = quad ? "quad" : "polygon";
+  PolygonVertices vertices;
+  vertices.splitIsIntended = readSplitIsIntended(r, kind);
+  vertices.points.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    vertices.points.push_back(world.point(readVec3(list.element(i))));
+    vertices.fileIndex.push_back(i);
+  }
   // A mirroring transform reverses the winding; reversing the list keeps the
   // front face on the side the transformed normal points to.
-  if (glm::determinant(Mat3(world.m)) < 0.0f) std::reverse(vertices.begin(), vertices.end());
-  addPolygon(std::move(vertices), material, name, r.node(), quad ? "quad" : "polygon");
+  if (glm::determinant(Mat3(world.m)) < 0.0f) {
+    std::reverse(vertices.points.begin(), vertices.points.end());
+    std::reverse(vertices.fileIndex.begin(), vertices.fileIndex.end());
+  }
+  addPolygon(std::move(vertices), material, name, r.node(), kind);
 }
 
-void ObjectWalker::addPolygon(std::vector<Vec3> vertices, MaterialId material, const std::string& name,
+void ObjectWalker::addPolygon(PolygonVertices vertices, MaterialId material, const std::string& name,
                               const Node& node, const char* kind) {
   // Repeated vertices (a closing copy of the first, say) add nothing.
   std::vector<Vec3> distinct;
-  for (const Vec3& v : vertices)
-    if (distinct.empty() || v != distinct.back()) distinct.push_back(v);
-  if (distinct.size() > 1 && distinct.front() == distinct.back()) distinct.pop_back();
+  std::vector<std::size_t> distinctFileIndex;
+  for (std::size_t i = 0; i < vertices.points.size(); ++i)
+    if (distinct.empty() || vertices.points[i] != distinct.back()) {
+      distinct.push_back(vertices.points[i]);
+      distinctFileIndex.push_back(vertices.fileIndex[i]);
+    }
+  if (distinct.size() > 1 && distinct.front() == distinct.back()) {
+    distinct.pop_back();
+    distinctFileIndex.pop_back();
+  }
 
+  // Before the area test: a bow-tie's two halves cancel in its net area, and
+  // it is a mistake to report, not an empty polygon to drop.
+  if (const auto crossing = crossingEdges(distinct)) failCrossingEdges(*crossing, distinctFileIndex, node, kind);
   if (isDegeneratePolygon(distinct)) {
     diagnostics_.warn("zero-area-polygon", fmt::format("{}: dropped {} \"{}\": it has zero area (its vertices are "
                                                        "collinear or coincide)",
                                                        node.where().str(), kind, name));
     return;
   }
-  if (!isSimplePolygon(distinct))
-    node.fail(fmt::format("the {}'s edges cross each other", kind),
-              "list the vertices in order around the boundary, counter-clockwise seen from the front");
-
   const double fit = nonPlanarity(distinct);
   if (fit > kPlanarityTolerance * polygonDiameter(distinct)) {
     const std::vector<TriangleIndices> triangles = triangulatePolygon(distinct);
     const double fromFirst = distanceFromFirstCornerPlane(distinct);
-    diagnostics_.warn("non-planar-polygon",
-                      fmt::format("{}: {} \"{}\" is non-planar by {:.3g} scene units (the farthest vertex from "
-                                  "the plane of the first three; {:.3g} from the best-fit plane); split into {} "
-                                  "planar triangles",
-                                  node.where().str(), kind, name, fromFirst > 0.0 ? fromFirst : fit, fit,
-                                  triangles.size()));
+    const std::string message =
+        fmt::format("{}: {} \"{}\" is non-planar by {:.3g} scene units (the farthest vertex from the plane of the "
+                    "first three; {:.3g} from the best-fit plane); split into {} planar triangles",
+                    node.where().str(), kind, name, fromFirst > 0.0 ? fromFirst : fit, fit, triangles.size());
+    // The split is the same either way; the key only says the file expects it.
+    if (vertices.splitIsIntended)
+      spdlog::debug("{} (\"non_planar\": \"split\")", message);
+    else
+      diagnostics_.warn("non-planar-polygon", message);
     for (const TriangleIndices& t : triangles)
       scene_.polygons.push_back({{distinct[t[0]], distinct[t[1]], distinct[t[2]]}, material, name});
     return;

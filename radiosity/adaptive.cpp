@@ -225,7 +225,7 @@ Result<RadiosityResult> solveRadiosityAdaptive(const Scene& scene, const Radiosi
                                                Diagnostics& diagnostics) {
   const RadiositySettings& settings = options.settings;
   const auto start = std::chrono::steady_clock::now();
-  RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
+  RadiosityMesh mesh = meshForSolve(scene, options, diagnostics);
   RadiosityOptions passOptions = options;
   passOptions.mesh = &mesh;
   Result<RadiosityResult> solved = solveRadiosity(scene, passOptions, diagnostics);
@@ -237,6 +237,7 @@ Result<RadiosityResult> solveRadiosityAdaptive(const Scene& scene, const Radiosi
   const std::size_t maxElements = std::size_t(std::max(1, settings.maxElements));
   for (int pass = 1; pass <= settings.adaptivePasses; ++pass) {
     const RadiosityResult& current = solved.value();
+    if (current.solution.cancelled) break;  // the interrupted pass's iterate is the answer
     const std::vector<double> contrast = neighbourContrast(current.mesh, current.solution.radiosity);
     const double limit = settings.adaptiveThreshold * meanReflectedLuminance(current.system, current.solution.radiosity);
     RadiosityMesh refined = current.mesh;

@@ -95,8 +95,9 @@ std::unique_ptr<FormFactorMethod> makeAnalyticFormFactors(const RadiosityMesh& m
 std::unique_ptr<FormFactorMethod> makeHemicubeFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 std::unique_ptr<FormFactorMethod> makeRaycastFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 
-/// Every row, in parallel with TBB.
-FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters);
+/// Every row, in parallel with TBB; `rowsDone` (when set) hears of every row once.
+FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,
+                                         const WorkDone& rowsDone = {});
 
 /// Patch-to-patch form factor from element ones: F_PQ = sum_{i in P} A_i sum_{j in Q} F_ij / A_P.
 double patchFormFactor(const RadiosityMesh& mesh, const FormFactorMatrix& f, std::size_t p, std::size_t q);

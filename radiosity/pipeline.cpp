@@ -7,12 +7,16 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/progress.h"
+#include "engine/settings_limits.h"
+#include "engine/status_line.h"
 #include "radiosity/adaptive.h"
 #include "radiosity/embree_visibility.h"
 #include "radiosity/gpu_form_factors.h"
 #include "radiosity/gpu_solver.h"
 #include "radiosity/memory.h"
 #include "radiosity/open_area.h"
+#include "radiosity/solve_status.h"
 
 namespace penumbra {
 namespace {
@@ -59,9 +63,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   const RadiositySettings& settings = options.settings;
   if (settings.solver != "jacobi" && settings.solver != "gauss-seidel" && settings.solver != "southwell")
     return Error{"unknown solver '" + settings.solver + "'; use jacobi, gauss-seidel or southwell"};
-  if (!(settings.tolerance > 0.0)) return Error{fmt::format("tolerance {} must be positive", settings.tolerance)};
-  if (settings.maxIterations < 0)
-    return Error{fmt::format("max iterations {} must not be negative", settings.maxIterations)};
+  if (Status s = validateSettings(settings); !s) return Error{s.message()};
   if (options.device != "cpu" && options.device != "cuda")
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
@@ -73,7 +75,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   RadiosityResult result;
   Stats& stats = result.stats;
   auto start = std::chrono::steady_clock::now();
-  result.mesh = options.mesh ? *options.mesh : buildRadiosityMesh(scene, MeshingLimits::from(settings), diagnostics);
+  result.mesh = options.mesh ? *options.mesh : meshForSolve(scene, options, diagnostics);
   result.system = makeSystem(result.mesh, scene);
   const std::size_t n = result.mesh.size();
   stats.set("mesh.seconds", since(start));
@@ -81,6 +83,14 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   stats.set("mesh.elements", std::int64_t(n));
   stats.set("mesh.vertices", std::int64_t(result.mesh.vertices.size()));
   if (n == 0) return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
+  // Before the open-area strata and the BVH: a dense F that cannot fit is
+  // known from n alone, and on a large mesh those take a minute.
+  const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
+  const Status fits = checkDenseFormFactorsFit(n, available);
+  if (!fits.ok() && (settings.solver != "southwell" || options.keepMatrix)) {
+    const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
+    return Error{fits.message() + why};
+  }
 
   std::unique_ptr<EmbreeVisibility> visibility;
   if ((settings.formFactors == "analytic" || settings.formFactors == "raycast") && !gpuFormFactors) {
@@ -102,7 +112,10 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       own = std::move(built.value());
     }
     const EmbreeVisibility& tracer = visibility ? *visibility : *own;
-    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed);
+    Progress progress("open area", n, "elements", options.showProgress);
+    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed,
+                         [&progress](std::size_t done) { progress.advance(done); });
+    progress.finish();
     stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
     stats.set("mesh.open_area_seconds", since(start));
   }
@@ -122,13 +135,22 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   std::unique_ptr<FormFactorMethod> method = std::move(made.value());
   stats.set("form_factors.method", settings.formFactors);
 
-  const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
-  const Status fits = checkDenseFormFactorsFit(n, available);
   stats.set("form_factors.dense_bytes", FormFactorMatrix::bytesFor(n));
   SolveOptions solve;
   solve.tolerance = settings.tolerance;
   solve.maxIterations = settings.maxIterations;
-  solve.onIteration = options.onIteration;
+  solve.cancel = options.cancel;
+  // The caller's callback, then the status line; without a dense F (rows on
+  // demand) Southwell's residual is a bound.
+  const auto reportingTo = [&](StatusLine& status, bool residualIsBound) {
+    SolveOptions withStatus = solve;
+    withStatus.onIteration = [&options, &status, tolerance = settings.tolerance,
+                              residualIsBound](const IterationReport& report) {
+      if (options.onIteration) options.onIteration(report);
+      status.update(formatSolveStatus(report, tolerance, residualIsBound));
+    };
+    return withStatus;
+  };
   stats.set("solver.name", settings.solver);
 
   Result<Solution> solved = Error{""};
@@ -148,7 +170,9 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
       stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
       stats.set("bvh.triangles", std::int64_t(figures.triangles));
     } else {
-      f = computeFormFactorMatrix(*method, n, counters);
+      Progress progress("form factors", n, "rows", options.showProgress);
+      f = computeFormFactorMatrix(*method, n, counters, [&progress](std::size_t rows) { progress.advance(rows); });
+      progress.finish();
     }
     if (!open.empty()) restrictToOpenArea(f, open, result.system.area);
     recordOpenArea();
@@ -161,8 +185,11 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     result.checks = checks;
     stats.set("solver.storage", std::string("dense"));
     start = std::chrono::steady_clock::now();
-    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, solve, options.gpu, &stats)
-                                      : runSolver(settings.solver, result.system, f, solve);
+    StatusLine status("solve", options.showProgress);
+    const SolveOptions reporting = reportingTo(status, false);
+    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, reporting, options.gpu, &stats)
+                                      : runSolver(settings.solver, result.system, f, reporting);
+    status.finish();
     stats.set("solver.seconds", since(start));
     if (solved) {
       const EnergyBalance balance = energyBalance(result.system, f, solved->radiosity);
@@ -173,10 +200,6 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     }
     if (options.keepMatrix) result.formFactors = std::move(f);
   } else {
-    if (settings.solver != "southwell" || options.keepMatrix) {
-      const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
-      return Error{fits.message() + why};
-    }
     spdlog::info("dense F would not fit; progressive refinement computes rows on demand ({} elements)", n);
     stats.set("solver.storage", std::string("rows on demand"));
     start = std::chrono::steady_clock::now();
@@ -184,7 +207,9 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     recordOpenArea();
     if (!open.empty()) method = restrictToOpenArea(std::move(method), open);
     OnDemandColumns columns(*method, result.system.area);
-    solved = solveSouthwell(result.system, columns, solve);
+    StatusLine status("solve", options.showProgress);
+    solved = solveSouthwell(result.system, columns, reportingTo(status, true));
+    status.finish();
     const double seconds = since(start);
     stats.set("solver.seconds", seconds);
     recordCounters(stats, columns.counters(), seconds);
@@ -221,6 +246,16 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   }
   stats.set("device", options.device);
   return result;
+}
+
+RadiosityMesh meshForSolve(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
+  const std::size_t solids = scene.shapes.size() + scene.csgs.size();
+  // Polygons and meshes take milliseconds; only solids are tessellated.
+  Progress progress("mesh", solids, "solids", options.showProgress && solids > 0);
+  RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(options.settings), diagnostics,
+                                          [&progress](std::size_t done) { progress.advance(done); });
+  progress.finish();
+  return mesh;
 }
 
 EnergyBalance energyBalance(const RadiositySystem& system, const FormFactorMatrix& f, std::span<const DVec3> b) {

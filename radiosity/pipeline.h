@@ -33,6 +33,14 @@ struct RadiosityOptions {
   bool measureBandwidth = false;
   /// Called after every solver iteration.
   std::function<void(const IterationReport&)> onIteration;
+  /// Once requested, the CPU solvers stop after the current iteration and the
+  /// result holds that iterate (solution.cancelled). The form factors are
+  /// finished first; the GPU Jacobi solve does not look at it.
+  const CancelToken* cancel = nullptr;
+  /// Progress on stderr while it is a terminal: the open-area and form-factor
+  /// bars (rows done, rate, time left) and the solve's status line (iteration,
+  /// residual against the tolerance). Off for library callers unless asked.
+  bool showProgress = false;
   /// Solve on this mesh instead of meshing the scene (adaptive subdivision's
   /// passes); the scene still gives materials and visibility.
   const RadiosityMesh* mesh = nullptr;
@@ -60,6 +68,10 @@ struct RadiosityResult {
 /// With settings.adaptiveThreshold > 0 (and no options.mesh) it refines and
 /// solves again (radiosity/adaptive.h).
 Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
+
+/// The mesh solveRadiosity solves on when given none: the scene's with the
+/// settings' limits, with a bar over its solids when options.showProgress.
+RadiosityMesh meshForSolve(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics);
 
 /// Power balance of a solution, per channel (W when the scene is in metres):
 /// emitted = absorbed + escaped when F is reciprocal and the solve exact.

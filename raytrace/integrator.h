@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/camera.h"
+#include "engine/cancel.h"
 #include "engine/scene.h"
 #include "engine/stats.h"
 #include "engine/status.h"
@@ -49,6 +50,11 @@ struct RenderContext {
   std::uint32_t samplesPerPixel;  // settings.spp rounded up to a square
   /// Set by the hybrid integrator for the Whitted tracer it wraps; null otherwise.
   const IndirectDiffuse* indirectDiffuse = nullptr;
+  /// RenderOptions::showProgress, for integrators whose prepare() is long
+  /// work of its own (radiosity's solve) to show progress as the tiles do.
+  bool showProgress = false;
+  /// RenderOptions::cancel, for integrators whose prepare() is long (a radiosity solve stops at it).
+  const CancelToken* cancel = nullptr;
 };
 
 struct TileContext {

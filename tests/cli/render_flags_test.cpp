@@ -204,6 +204,18 @@ TEST(RenderFlags, CropIsTheSameWindowOfTheFullFrameBitForBit) {
                         "--set radiosity.max_element_area=20000");
 }
 
+TEST(RenderFlags, ShippedScenesRenderTheirDefaultIntegratorWithoutAWarning) {
+  for (const char* name : {"cornell-box", "cornell-glass", "csg", "whitted"}) {
+    TempDir dir("shipped");
+    // Their own integrator (hybrid) at a small size: the radiosity pass and the tracer both run.
+    CliResult r = runCli("render " + sourcePath(std::string("scenes/") + name + ".json") + " -o " +
+                         (dir / "x.pfm").string() + " --resolution 32x24 --spp 1");
+    ASSERT_EQ(r.exitCode, 0) << name << "\n" << r.output;
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << name << "\n" << r.output;
+    EXPECT_NE(r.output.find("hybrid"), std::string::npos) << name << "\n" << r.output;
+  }
+}
+
 TEST(RenderFlags, MirrorsUnderRaycastAreMentionedOnce) {
   TempDir dir("raycast-glass");
   CliResult r = runCli("render " + sourcePath("scenes/cornell-glass.json") + " -o " + (dir / "x.pfm").string() +
@@ -249,6 +261,27 @@ TEST(RenderFlags, InterruptWritesThePartialImageAndExits130) {
   double sum = 0;
   for (const Rgb& c : image->pixels) sum += luminance(c);
   EXPECT_GT(sum, 0.0) << "the samples done are in the image";
+}
+
+TEST(RadiosityFlags, InterruptWritesTheLastIterateAndExits130) {
+  TempDir dir("radiosity-interrupt");
+  const auto report = dir / "report.csv", patches = dir / "patches.csv";
+  // A tolerance no solve reaches: it iterates until stopped.
+  const pid_t pid = startCli("radiosity " + kCornell +
+                                 " --solver gauss-seidel --tolerance 1e-300 --max-iterations 2000000000"
+                                 " --hemicube-resolution 32 --report " +
+                                 report.string() + " --patches " + patches.string(),
+                             dir / "log.txt");
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  kill(pid, SIGINT);
+  const int status = waitForCli(pid);
+  const std::string log = readBytes(dir / "log.txt");
+  ASSERT_EQ(status, 130) << log;
+  EXPECT_NE(log.find("interrupted"), std::string::npos) << log;
+  const std::string rows = readBytes(report);
+  EXPECT_GT(std::count(rows.begin(), rows.end(), '\n'), 2) << "the iterations done are reported";
+  const std::string elements = readBytes(patches);
+  EXPECT_EQ(elements.rfind("id,area,", 0), 0u) << "the last iterate is written";
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "engine/atomic_file.h"
 #include "engine/diagnostics.h"
 #include "engine/image_io.h"
+#include "engine/progress.h"
 #include "engine/scene_loader.h"
 #include "radiosity/display.h"
 #include "radiosity/gpu_solver.h"
@@ -18,6 +19,7 @@
 #include "radiosity/render_integrators.h"
 #include "tools/penumbra/cli_support.h"
 #include "tools/penumbra/commands.h"
+#include "tools/penumbra/interrupt.h"
 
 namespace penumbra::cli {
 namespace {
@@ -72,7 +74,8 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
                                {a.statsFile, "--stats", OutputKind::Json}});
       !s)
     return reportError(s.message());
-  Diagnostics diagnostics;
+  // A solve can run for minutes: a warning is worth seeing when it arises.
+  Diagnostics diagnostics(Diagnostics::Reporting::AsTheyArise);
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
   if (!loaded) {
     diagnostics.flush();
@@ -86,10 +89,13 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
   options.seed = a.seed ? std::uint64_t(*a.seed) : scene.render.seed;
   options.keepMatrix = !a.matrixFile.empty();
   options.measureBandwidth = true;
+  options.showProgress = !a.quiet && Progress::stderrIsTerminal();
   options.device = a.device;
   options.gpu.precision = parseMatrixPrecision(a.matrixPrecision).value_or(cuda::MatrixPrecision::Float);
   options.gpu.gpus = a.gpus;
   options.gpu.residualEvery = a.residualEvery;
+  const InterruptScope interrupt;
+  options.cancel = &interrupt.token();
   Result<RadiosityResult> solved = solveRadiosity(scene, options, diagnostics);
   diagnostics.flush();
   if (!solved) return reportError(solved.error().message);
@@ -108,7 +114,7 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
     // with the scene's render settings, over this solution (not owned here).
     RenderOptions renderOptions;
     renderOptions.settings = scene.render;
-    renderOptions.showProgress = false;
+    renderOptions.showProgress = options.showProgress;
     Result<RenderOutput> shown = renderRadiositySolution(scene, SharedRadiosity(&r, [](const RadiosityResult*) {}), renderOptions);
     if (!shown) return reportError(shown.error().message);
     const Image& image = shown->image;
@@ -118,6 +124,7 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
     meta.attributes.emplace_back("penumbra:command_line", commandLine());
     meta.attributes.emplace_back("penumbra:scene_hash", fileHash(a.scene.file));
     meta.integrator = "radiosity";
+    if (r.solution.cancelled) meta.attributes.emplace_back("penumbra:partial", "interrupted");
     meta.seed = scene.render.seed;
     meta.spp = scene.render.spp;
     DisplayOptions display;
@@ -127,18 +134,22 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
     r.stats.set("output.file", a.imageFile);
   }
   r.stats.set("scene.file", a.scene.file);
+  if (r.solution.cancelled) r.stats.set("solver.partial", std::string("interrupted"));
   if (!a.statsFile.empty())
     if (Status s = writeTextAtomically(a.statsFile, r.stats.toJson()); !s) return reportError(s.message());
   if (verbose) fmt::print("{}", r.stats.summary());
-  if (!a.quiet)
+  const char* ending = r.solution.cancelled ? " (interrupted: the files hold this iterate)"
+                      : r.solution.converged  ? ""
+                                              : " (not converged)";
+  if (!a.quiet || r.solution.cancelled)
     fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
-             r.mesh.size(), options.settings.formFactors, options.settings.solver, r.solution.iterations,
-             r.solution.residual, r.solution.converged ? "" : " (not converged)");
+               r.mesh.size(), options.settings.formFactors, options.settings.solver, r.solution.iterations,
+               r.solution.residual, ending);
   if (a.device == "cuda")
     if (const Stats::Value* exchange = r.stats.find("gpu.exchange"))
       fmt::print("on {} GPU(s), F in {}; B blocks exchanged by {}\n", std::int64_t(r.stats.number("gpu.count")),
                  a.matrixPrecision, std::get<std::string>(*exchange));
-  return 0;
+  return r.solution.cancelled ? kExitInterrupted : kExitSuccess;
 }
 
 }  // namespace
@@ -210,7 +221,7 @@ Runner addRadiosityCommand(CLI::App& app) {
   cmd->add_option("--matrix", args->matrixFile, "Write the nonzero form factors as CSV: i,j,f");
   cmd->add_option("-o,--output", args->imageFile, "Write the solution as the camera sees it (radiance B/pi, Gouraud-shaded); the format follows the extension");
   cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file (.json)");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary line");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary line and no progress display");
   return [args](bool verbose) { return runRadiosity(*args, verbose); };
 }
 

@@ -2,6 +2,7 @@
 // write the image and the figures.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -100,12 +101,14 @@ Status checkBeforeLoading(const RenderArgs& a, RenderOptions& options) {
   return checkOutputs(outputs);
 }
 
-std::string summaryLine(const std::string& file, const Image& image, const RenderSettings& s, const RenderOutput& out) {
-  const double seconds = out.stats.number("render.seconds");
+/// "wrote F (W x H, N spp, integrator) in T s (rendering R s, M Mrays/s)": T from the command's start.
+std::string summaryLine(const std::string& file, const Image& image, const RenderSettings& s, const RenderOutput& out,
+                        double totalSeconds) {
   const double mrays = out.stats.number("rays.mrays_per_second");
-  std::string line = fmt::format("wrote {} ({} x {}, {} spp, {}) in {:.2f} s", file, image.width, image.height, s.spp,
-                                 s.integrator, seconds);
+  std::string line = fmt::format("wrote {} ({} x {}, {} spp, {}) in {:.2f} s (rendering {:.2f} s", file, image.width,
+                                 image.height, s.spp, s.integrator, totalSeconds, out.stats.number("render.seconds"));
   if (mrays > 0.0) line += fmt::format(", {:.1f} Mrays/s", mrays);
+  line += ")";
   if (out.partial())
     line += fmt::format("; partial ({}): {} of {} samples per pixel",
                         out.completion == Completion::Cancelled ? "interrupted" : "time limit", out.samplesAll,
@@ -114,6 +117,7 @@ std::string summaryLine(const std::string& file, const Image& image, const Rende
 }
 
 int runRender(const RenderArgs& a, bool verbose) {
+  const auto start = std::chrono::steady_clock::now();
   RenderOptions options;
   if (Status s = checkBeforeLoading(a, options); !s) return reportError(s.message());
 
@@ -166,7 +170,9 @@ int runRender(const RenderArgs& a, bool verbose) {
     if (Status s = writeTextAtomically(a.statsFile, out.stats.toJson()); !s) return reportError(s.message());
   }
   if (verbose) fmt::print("{}", out.stats.summary());
-  if (!a.quiet || out.partial()) fmt::print("{}\n", summaryLine(a.output, out.image, options.settings, out));
+  const double totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!a.quiet || out.partial())
+    fmt::print("{}\n", summaryLine(a.output, out.image, options.settings, out, totalSeconds));
   return out.completion == Completion::Cancelled ? kExitInterrupted : kExitSuccess;
 }
 
