@@ -1,5 +1,7 @@
 #include "radiosity/system.h"
 
+#include "engine/material.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,7 +14,8 @@ RadiositySystem makeSystem(const RadiosityMesh& mesh, const Scene& scene) {
   for (const Element& e : mesh.elements) {
     const Material& m = scene.materials[e.material];
     s.area.push_back(e.area);
-    s.reflectance.push_back(DVec3(glm::clamp(m.diffuse, Rgb(0.0f), Rgb(1.0f))));
+    // A checkerboard's element reflects the mean of its two colours, not its first.
+    s.reflectance.push_back(DVec3(glm::clamp(meanReflectance(m, scene.textures), Rgb(0.0f), Rgb(1.0f))));
     s.emission.push_back(double(kPi) * DVec3(m.emission));
   }
   return s;
