@@ -27,9 +27,9 @@ if(PENUMBRA_HAVE_CUDA)
   target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
   # These kernels run the same PN_HOST_DEVICE code as the host (traversal,
   # wavefront stages) and are compared with it bit for bit; the host never
-  # contracts a*b+c into one rounding, so neither may the kernels. The first
-  # H100 run, with contraction on, found 11-22 of 20000 hard rays hitting
-  # another triangle than the same traversal on the host.
+  # contracts a*b+c into one rounding, so neither may the kernels: with
+  # contraction on, some hard rays hit another triangle than the same
+  # traversal on the host (bench/gpu.md, the first run).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu ${CMAKE_CURRENT_SOURCE_DIR}/traverse.cu
                               ${CMAKE_CURRENT_SOURCE_DIR}/traverse_wide.cu
                               ${CMAKE_CURRENT_SOURCE_DIR}/wavefront.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")

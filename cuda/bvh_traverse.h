@@ -337,8 +337,8 @@ PN_HOST_DEVICE inline bool anyLane(bool condition) {
 /// changes nothing for an any-hit answer; a closest hit could name the other
 /// of two triangles at exactly one distance, and the host, whose "warp" is
 /// one ray, would then disagree with the kernel, so closest-hit queries may
-/// not. Off by default: on an H100 it made shadow rays 4-13% slower on every
-/// scene of gpu_validate (bench/gpu.md); TraceScheduling::PersistentSpeculative times it.
+/// not. Off by default: measured slower on every scene of gpu_validate on
+/// Hopper (bench/gpu.md); TraceScheduling::PersistentSpeculative times it.
 template <bool AnyHit, bool RejectNearOrigin = false, bool Speculative = false>
 PN_HOST_DEVICE inline bool traverseBvh(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray& ray,
                                        GpuHit& hit) {

@@ -74,7 +74,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const typename L
 /// spends 70 on the closest-hit kernel for nothing) and the 8-wide ones with 4
 /// bytes. 10: at most 48 registers, 62.5% occupancy, more warps to hide the
 /// dependent node loads' latency, paid for in spills
-/// (TraceScheduling::PersistentHighOccupancy; slower on the H100, bench/gpu.md).
+/// (TraceScheduling::PersistentHighOccupancy; measured slower on Hopper, bench/gpu.md).
 inline constexpr int kDefaultBlocksPerSm = 8;
 
 template <class Layout, bool AnyHit, bool Speculative = false, int MinBlocksPerSm = kDefaultBlocksPerSm>

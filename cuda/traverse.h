@@ -22,7 +22,7 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 /// rays at a time from a global atomic counter until the batch is done.
 /// Variants of the persistent kernels exist for measuring: PersistentSpeculative
 /// (any-hit queries traverse speculatively, cuda/bvh_traverse.h; the default
-/// does not, being faster on the H100), PersistentWithContraction (both queries built with
+/// does not, measured faster on Hopper, bench/gpu.md), PersistentWithContraction (both queries built with
 /// FMA contraction, which the others are not: their answers then may name the
 /// other of two triangles at one distance than the host's traversal does) and
 /// PersistentHighOccupancy (registers capped for 62.5% occupancy instead of

@@ -1,6 +1,7 @@
 // PNG written with libpng directly: a render that writes PNG then need not
-// load the OpenImageIO plugin and its ~260 libraries (0.35 s) for the one
-// format users ask for most. Reading PNG (textures) stays with OpenImageIO.
+// load the OpenImageIO plugin and its ~260 libraries (their start-up cost is
+// in bench/whitted.md) for the one format users ask for most. Reading PNG
+// (textures) stays with OpenImageIO.
 #include <png.h>
 
 #include <csetjmp>

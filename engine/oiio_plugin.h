@@ -2,10 +2,10 @@
 // The interface between the engine and its OpenImageIO plugin
 // (engine/oiio/plugin.cpp, built as the module penumbra_oiio). The engine
 // loads the plugin with dlopen the first time an image other than PFM is
-// read or written: OpenImageIO brings ~260 shared libraries whose loading
-// costs every process that links it about 0.35 s at start, which a render
-// that writes PFM, `penumbra info`, or a radiosity run without -o need not
-// pay.
+// read, or one other than PFM and PNG is written: OpenImageIO brings ~260
+// shared libraries whose loading costs every process that links it a
+// measurable start-up time (bench/whitted.md), which a render that writes PFM
+// or PNG, `penumbra info`, or a radiosity run without -o need not pay.
 #include <cstdint>
 #include <filesystem>
 

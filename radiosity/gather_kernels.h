@@ -24,7 +24,7 @@ struct GatherInput {
 
 /// Floats ahead of the current column at which the kernels prefetch each row
 /// of a pass: the hardware prefetchers do not keep eight rows' streams ahead
-/// (0.75 of the bandwidth probe without, 0.95 with, on a Zen 5 VM).
+/// (measured, bench/jacobi_cpu.md).
 inline constexpr std::size_t kPrefetchAhead = 256;
 
 /// The kernels, widest last. avx2 and avx512 run only where the CPU has them.

@@ -7,9 +7,8 @@
 // radiosity diluted by the buried share, and then sends that diluted value
 // out of its open part only (rays from the buried points end on back faces):
 // its open part's power is cut by the open fraction twice over, a leak that
-// shrinks only with the element size (in the Cornell box closed by a black
-// window: 1.0% of the emitted power at 147 elements, 0.55% at 1029, 0.28% at
-// 3873; the walls' indirect irradiance 0.7-2.0% low at 897; radiosity/NOTES.md).
+// shrinks only with the element size (measured in the Cornell box closed by a
+// black window, before and after this restriction: bench/radiosity.md).
 //
 // The cure keeps the element but makes its unknown the radiosity of its open
 // part: with f_i the open fraction, the area A_i becomes f_i A_i and row i of F

@@ -86,7 +86,7 @@ struct EmbreeBuildOptions {
   /// primitives (raytrace/native_spheres.h) instead of user-geometry
   /// callbacks when the scene has at least this many of them; 0 forces them.
   /// Embree 3.13.5's sphere BVH traced slower than the callbacks below about
-  /// a thousand spheres (bench/whitted.md, 2026-12-15).
+  /// a thousand spheres (bench/whitted.md, "Embree's native spheres").
   std::size_t nativeSphereMinimum = 1024;
 };
 

@@ -5,9 +5,8 @@
 // vectorised inside its traversal, where the user geometry pays a callback
 // per candidate; every other shape and transform stays a user primitive.
 // Embree 3.13.5's sphere BVH is a second traversal with leaves slower than
-// our callback's test, so it only pays with many spheres: with 2, 20, 100
-// and 300 spheres in cornell-glass the callbacks were faster, with 1000
-// the packets were 20-35 % faster natively (bench/whitted.md).
+// our callback's test, so it only pays with many spheres (measured:
+// bench/whitted.md, "Embree's native spheres").
 //
 // Embree only reports t. The shading record comes from reprojecting ray(t)
 // onto the world-space sphere Embree traversed, so the point's error bound
