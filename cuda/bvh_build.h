@@ -10,8 +10,9 @@
 // 8-wide compressed node (CWBVH) moves fewer bytes per ray, but needs
 // quantised boxes, child ordering by octant and a more register-hungry
 // loop; the 2-wide node is the simplest layout whose traversal is known to
-// be near the memory ceiling on GPUs without RT cores, and it is what this
-// first version measures against (see cuda/NOTES.md).
+// be near the memory ceiling on GPUs without RT cores. The 8-wide layout
+// (cuda/bvh_wide.h) was measured slower on Hopper (bench/gpu.md), so this
+// one is the default.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

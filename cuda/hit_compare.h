@@ -1,6 +1,6 @@
 #pragma once
 // Ray-by-ray comparison of two tracers' answers on the same rays: the
-// acceptance rule of the GPU traversal (issue 6). Two closest hits agree when
+// acceptance rule of the GPU traversal. Two closest hits agree when
 // they name the same triangle; they tie when they name different triangles at
 // distances within 1e-5 relative (a shared edge, a vertex, coplanar overlap).
 // A hit on one side and a miss on the other is never a tie.

@@ -10,7 +10,7 @@
 // to back; every `residualEvery`-th iteration the kernel also accumulates
 // ||B_{k+1} - B_k||^2 and ||B_k||^2 on the device, the one value the host reads.
 //
-// Several GPUs (issue 7): the rows are split into equal blocks, one per GPU;
+// Several GPUs: the rows are split into equal blocks, one per GPU;
 // each GPU holds its block of rows of F and the whole of B, computes its rows
 // of B_{k+1} and the blocks are exchanged after every iteration (NCCL
 // all-gather when libnccl can be loaded and the GPUs are distinct, else

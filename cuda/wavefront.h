@@ -8,9 +8,10 @@
 // Images correspond to raytrace's render() sample by sample: the same random
 // streams (pixelSampleRng, the same draw order), the same filter importance
 // sampling and film sums. They differ by float rounding only: the triangle
-// test (Woop's watertight test against Embree's), world-space instead of
-// object-space hit points for instanced meshes, and FMA contraction in the
-// kernels; those move a hit point by ulps, and rarely a ray grazing an edge to
+// test (Woop's watertight test against Embree's) and world-space instead of
+// object-space hit points for instanced meshes (the kernels are built without
+// FMA contraction, cuda/CMakeLists.txt, so the device and the host backend
+// agree); those move a hit point by ulps, and rarely a ray grazing an edge to
 // the other triangle or a shadow ray's verdict at a silhouette.
 #include <cstdint>
 #include <string>

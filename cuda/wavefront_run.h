@@ -1,8 +1,9 @@
 #pragma once
 // What one backend's run over a band of image rows returns, and the two
 // backends' entry points; internal to cuda/ (renderOnGpu assembles them).
-// Every run is a function of (backend, device, row range) only, so that a
-// later multi-GPU renderer can give each device its own band of rows.
+// Every run is a function of (backend, device, row range) only, so that
+// several GPUs each take their own bands of rows (renderBands,
+// cuda/wavefront_host.cpp).
 #include <cstdint>
 #include <map>
 #include <string>

@@ -1,8 +1,9 @@
 #pragma once
-// Reading and writing images. PFM is encoded here; the other formats go
-// through OpenImageIO, which a build may leave out (-DPENUMBRA_OPENIMAGEIO=OFF,
-// engine/image_codecs.h says why): such a build reads and writes .pfm only and
-// refuses the rest with a message. The format follows the file's extension:
+// Reading and writing images. PFM is encoded here and PNG written with
+// libpng; the other formats, and reading PNG, go through OpenImageIO, which a
+// build may leave out (-DPENUMBRA_OPENIMAGEIO=OFF, engine/image_codecs.h says
+// why): such a build reads .pfm only, writes .pfm and .png, and refuses the
+// rest with a message. The format follows the file's extension:
 //   .exr          linear, half floats (or 32-bit floats), with the run's metadata
 //   .hdr, .pfm    linear, 32-bit floats (.hdr stores them as shared-exponent RGBE)
 //   .png, .jpg    8-bit sRGB, after exposure and tone mapping

@@ -3,8 +3,10 @@
 // averaging of the elements around each vertex (vertices are shared inside a
 // patch only, so creases between patches stay sharp), Gouraud-interpolated
 // across each element, seen through the scene's camera with the z-buffer.
-// Radiance is B / pi (Lambertian). This is the preview path; the ray-traced
-// display (`render --integrator radiosity`) is another module's.
+// Radiance is B / pi (Lambertian). renderRadiosityImage is a z-buffer view
+// of the mesh, used by tests; the image `penumbra radiosity -o` writes is the
+// ray-traced display of radiosity/render_integrators.h (`render --integrator
+// radiosity`), which shares vertexRadiosity and interpolateInElement.
 #include <span>
 #include <vector>
 

@@ -9,7 +9,8 @@ struct IntegratorEntry {
   std::unique_ptr<Integrator> (*make)();
 };
 
-// Later integrators (whitted, path, radiosity, hybrid) add a line here.
+// Each integrator of this library has a line here; radiosity/'s (radiosity,
+// hybrid) come through RenderOptions::integratorFactory instead.
 constexpr IntegratorEntry kIntegrators[] = {
     {"raycast", &makeRaycastIntegrator},
     {"whitted", &makeWhittedIntegrator},
