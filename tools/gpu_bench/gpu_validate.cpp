@@ -320,7 +320,8 @@ void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup,
 /// The shadow and diffuse sets with several rays per primary hit, each pass
 /// with its own random targets or directions, the passes one after another
 /// (pass 0 is the table's set). The 1920 x 1080 image's 478k hits on the 1M
-/// sphere give 1.8 rays per thread an H100 holds at once (132 SMs x 2048):
+/// sphere are only a couple of rays per thread a large GPU holds at once
+/// (SMs x 2048 threads; bench/gpu.md works it out for the card measured):
 /// too few to fill it, so the slowest rays of each warp set the time. A
 /// renderer's batch of light samples or bounces is several times that.
 void batchSizeRow(const char* name, const Scene& scene, const TriangleSoup& soup, const RayKinds& kinds,
