@@ -8,6 +8,17 @@ namespace penumbra {
 
 enum class FilterKind { Box, Tent, Gaussian, Mitchell };
 
+/// "box", "tent", "gaussian", "mitchell", for messages and stats.
+inline const char* filterName(FilterKind kind) {
+  switch (kind) {
+    case FilterKind::Box: return "box";
+    case FilterKind::Tent: return "tent";
+    case FilterKind::Gaussian: return "gaussian";
+    case FilterKind::Mitchell: return "mitchell";
+  }
+  return "unknown";
+}
+
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
   int maxDepth = 8;          // bounces: 0 shows only what primary rays see

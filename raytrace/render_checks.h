@@ -11,7 +11,6 @@
 #include "engine/settings.h"
 #include "engine/settings_limits.h"
 #include "engine/status.h"
-#include "raytrace/filter_table.h"
 
 namespace penumbra {
 
