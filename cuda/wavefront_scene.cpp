@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "cuda/wavefront_stages.h"
+#include "engine/render_checks.h"
 #include "raytrace/area_light_emitters.h"
 #include "raytrace/filter_table.h"
-#include "raytrace/render_checks.h"
 
 namespace penumbra::cuda {
 

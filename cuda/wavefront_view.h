@@ -12,7 +12,7 @@
 //   cameraSampleWf   cameraSample in raytrace/camera_sample.h
 // Pure math is shared, not copied: engine/shape_intersect.h, engine/sampling.h,
 // engine/camera.h, engine/rng.h, raytrace/dielectric.h, raytrace/phong.h,
-// raytrace/media_stack.h, raytrace/float_error.h, raytrace/filter_table.h
+// raytrace/media_stack.h, engine/float_error.h, raytrace/filter_table.h
 // (the filters: FilterView), raytrace/area_light_sampling.h (AreaLights::sample)
 // and raytrace/whitted_tree.h are header-only and PN_HOST_DEVICE, and are
 // included as they are (no link dependency on raytrace).
@@ -20,6 +20,7 @@
 
 #include "cuda/bvh_traverse.h"
 #include "engine/camera.h"
+#include "engine/float_error.h"
 #include "engine/light.h"
 #include "engine/material.h"
 #include "engine/rng.h"
@@ -30,7 +31,6 @@
 #include "raytrace/area_light_sampling.h"
 #include "raytrace/dielectric.h"
 #include "raytrace/filter_table.h"
-#include "raytrace/float_error.h"
 #include "raytrace/whitted_tree.h"
 
 namespace penumbra::cuda {

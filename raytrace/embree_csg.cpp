@@ -1,9 +1,9 @@
 #include "raytrace/embree_csg.h"
 
 #include "csg/csg_intersect.h"
+#include "engine/float_error.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/embree_user_geometry.h"
-#include "raytrace/float_error.h"
 
 namespace penumbra {
 

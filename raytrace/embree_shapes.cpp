@@ -9,11 +9,11 @@
 // t goes back to Embree as it is.
 #include <embree3/rtcore.h>
 
+#include "engine/float_error.h"
 #include "engine/shape_intersect.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/embree_shapes.h"
 #include "raytrace/embree_user_geometry.h"
-#include "raytrace/float_error.h"
 #include "raytrace/native_spheres.h"
 #include "raytrace/sphere_crossing.h"
 

@@ -1,8 +1,8 @@
 // Shading records of triangle hits, resolved after tracing from the hit's ids
 // and barycentrics. The analytic shapes' records are in embree_shapes.cpp.
+#include "engine/float_error.h"
 #include "engine/texture.h"
 #include "raytrace/embree_scene.h"
-#include "raytrace/float_error.h"
 
 namespace penumbra {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "raytrace/render_checks.h"
+#include "engine/render_checks.h"
 
 namespace penumbra {
 

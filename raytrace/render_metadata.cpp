@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "engine/render_checks.h"
 #include "raytrace/filter_table.h"
-#include "raytrace/render_checks.h"
 
 namespace penumbra {
 

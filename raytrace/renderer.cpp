@@ -18,12 +18,12 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/progress.h"
+#include "engine/render_checks.h"
 #include "raytrace/area_lights.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/film.h"
 #include "raytrace/filter.h"
 #include "raytrace/integrator.h"
-#include "raytrace/render_checks.h"
 
 namespace penumbra {
 

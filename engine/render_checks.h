@@ -1,8 +1,8 @@
 #pragma once
 // The render settings that every renderer refuses, with the same messages:
 // raytrace's render() and the GPU wavefront renderer (cuda/wavefront_scene.cpp)
-// both check them before building anything. Host code, header-only so that
-// cuda/ needs no link to raytrace.
+// both check them before building anything. Host code, header-only, in
+// engine/ because both back ends link it.
 #include <cmath>
 #include <cstdint>
 #include <string>
