@@ -44,6 +44,7 @@ find_package(assimp REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(csg)
+add_subdirectory(shading)
 add_subdirectory(raytrace)
 add_subdirectory(radiosity)
 add_subdirectory(cuda)

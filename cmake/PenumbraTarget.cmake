@@ -1,18 +1,36 @@
 # One function makes every library target the same way: sources globbed from
 # its folder, headers included as "folder/name.h" from the repository root,
 # the project's warning set, and an install rule that keeps that include form.
+# HEADER_ONLY makes an INTERFACE library of a folder without .cpp files: its
+# PUBLIC_DEPS become INTERFACE ones, and it has no PRIVATE_DEPS and no
+# warnings of its own (its headers are compiled, with the warnings, by the
+# targets that include them).
 function(penumbra_library name)
-  cmake_parse_arguments(ARG "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "HEADER_ONLY" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-  add_library(penumbra_${name} ${sources} ${headers})
+  if(ARG_HEADER_ONLY)
+    if(sources OR ARG_PRIVATE_DEPS)
+      message(FATAL_ERROR "penumbra_library(${name} HEADER_ONLY): a header-only library has no .cpp files and no PRIVATE_DEPS")
+    endif()
+    add_library(penumbra_${name} INTERFACE ${headers})
+    set(usage INTERFACE)
+  else()
+    add_library(penumbra_${name} ${sources} ${headers})
+    set_target_properties(penumbra_${name} PROPERTIES OUTPUT_NAME penumbra_${name})
+    set(usage PUBLIC)
+  endif()
   add_library(penumbra::${name} ALIAS penumbra_${name})
-  set_target_properties(penumbra_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME penumbra_${name})
-  target_include_directories(penumbra_${name} PUBLIC
+  set_target_properties(penumbra_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(penumbra_${name} ${usage}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/penumbra>)
-  target_link_libraries(penumbra_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
-  penumbra_warnings(penumbra_${name})
+  if(ARG_HEADER_ONLY)
+    target_link_libraries(penumbra_${name} INTERFACE ${ARG_PUBLIC_DEPS})
+  else()
+    target_link_libraries(penumbra_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    penumbra_warnings(penumbra_${name})
+  endif()
   install(TARGETS penumbra_${name} EXPORT penumbraTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/${name})

@@ -24,7 +24,7 @@ if(PENUMBRA_HAVE_CUDA)
   add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
-  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine penumbra::shading PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
   # These kernels run the same PN_HOST_DEVICE code as the host (traversal,
   # wavefront stages) and are compared with it bit for bit; the host never
   # contracts a*b+c into one rounding, so neither may the kernels. The first
@@ -38,7 +38,7 @@ if(PENUMBRA_HAVE_CUDA)
   target_compile_options(penumbra_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
 else()
   add_library(penumbra_cuda ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda.cpp ${cuda_host_sources})
-  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine)
+  target_link_libraries(penumbra_cuda PUBLIC penumbra::engine penumbra::shading)
 endif()
 add_library(penumbra::cuda ALIAS penumbra_cuda)
 set_target_properties(penumbra_cuda PROPERTIES EXPORT_NAME cuda)

@@ -5,8 +5,8 @@
 
 #include "cuda/wavefront_stages.h"
 #include "engine/render_checks.h"
-#include "raytrace/area_light_emitters.h"
-#include "raytrace/filter_table.h"
+#include "shading/area_light_emitters.h"
+#include "shading/filter_table.h"
 
 namespace penumbra::cuda {
 

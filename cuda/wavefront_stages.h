@@ -19,10 +19,10 @@
 
 //
 // The tree's rules (children, shadow rays, transparent shadows) are
-// raytrace/whitted_tree.h's, shared with raytrace/whitted.cpp.
+// shading/whitted_tree.h's, shared with raytrace/whitted.cpp.
 #include "cuda/wavefront_view.h"
-#include "raytrace/media_stack.h"
-#include "raytrace/whitted_tree.h"
+#include "shading/media_stack.h"
+#include "shading/whitted_tree.h"
 
 namespace penumbra::cuda {
 
@@ -327,7 +327,7 @@ struct EmitShadowRays {
 };
 
 /// Any-hit first; a blocked ray of a scene with glass then walks its
-/// crossings (transparent shadows) with raytrace/whitted_tree.h's transparentShadow, as the CPU does.
+/// crossings (transparent shadows) with shading/whitted_tree.h's transparentShadow, as the CPU does.
 struct TraceShadowRays {
   SceneView scene;
   const ShadowItem* shadows;

@@ -11,11 +11,11 @@
 //                    (triangles in world space here, see below)
 //   cameraSampleWf   cameraSample in raytrace/camera_sample.h
 // Pure math is shared, not copied: engine/shape_intersect.h, engine/sampling.h,
-// engine/camera.h, engine/rng.h, raytrace/dielectric.h, raytrace/phong.h,
-// raytrace/media_stack.h, engine/float_error.h, raytrace/filter_table.h
-// (the filters: FilterView), raytrace/area_light_sampling.h (AreaLights::sample)
-// and raytrace/whitted_tree.h are header-only and PN_HOST_DEVICE, and are
-// included as they are (no link dependency on raytrace).
+// engine/camera.h, engine/rng.h, shading/dielectric.h, shading/phong.h,
+// shading/media_stack.h, engine/float_error.h, shading/filter_table.h
+// (the filters: FilterView), shading/area_light_sampling.h (AreaLights::sample)
+// and shading/whitted_tree.h are header-only and PN_HOST_DEVICE, and are
+// included as they are (cuda/ links engine and shading, not raytrace).
 #include <cstdint>
 
 #include "cuda/bvh_traverse.h"
@@ -28,10 +28,10 @@
 #include "engine/settings.h"
 #include "engine/shape_intersect.h"
 #include "engine/transform.h"
-#include "raytrace/area_light_sampling.h"
-#include "raytrace/dielectric.h"
-#include "raytrace/filter_table.h"
-#include "raytrace/whitted_tree.h"
+#include "shading/area_light_sampling.h"
+#include "shading/dielectric.h"
+#include "shading/filter_table.h"
+#include "shading/whitted_tree.h"
 
 namespace penumbra::cuda {
 

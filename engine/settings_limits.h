@@ -44,7 +44,7 @@ inline constexpr std::int64_t kMaxPixels = std::int64_t(1) << 31;
 
 inline constexpr IntLimit kSpp{"render.spp", "samples per pixel", 1, 1 << 20};
 // High for the path tracer, whose Russian roulette ends paths long before;
-// the Whitted tree stops at its own cap (raytrace/whitted_tree.h).
+// the Whitted tree stops at its own cap (shading/whitted_tree.h).
 inline constexpr IntLimit kMaxDepth{"render.max_depth", "bounces; 0 shows only what primary rays see", 0, 1000000};
 inline constexpr IntLimit kSeed{"render.seed", "the seed of every random choice", 0,
                                 std::numeric_limits<std::int64_t>::max()};

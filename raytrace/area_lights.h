@@ -6,13 +6,13 @@
 // the point being lit. Triangles and polygons emit from their front face only
 // (the design's rule); solids emit outwards.
 //
-// The gathering and the sampling are raytrace/area_light_emitters.h's and
-// raytrace/area_light_sampling.h's, which the GPU renderer shares.
+// The gathering and the sampling are shading/area_light_emitters.h's and
+// shading/area_light_sampling.h's, which the GPU renderer shares.
 #include <cstddef>
 
 #include "engine/scene.h"
-#include "raytrace/area_light_emitters.h"
-#include "raytrace/area_light_sampling.h"
+#include "shading/area_light_emitters.h"
+#include "shading/area_light_sampling.h"
 
 namespace penumbra {
 

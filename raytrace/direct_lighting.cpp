@@ -1,7 +1,7 @@
 #include "raytrace/direct_lighting.h"
 
 #include "raytrace/area_lights.h"
-#include "raytrace/phong.h"
+#include "shading/phong.h"
 
 namespace penumbra {
 

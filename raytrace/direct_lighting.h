@@ -2,7 +2,7 @@
 // Direct lighting of up to 16 shading points at once, with the shadow rays of
 // each light traced as one packet: one ray per point, spot and directional
 // light, and `lightSamples` rays towards points on area lights chosen by
-// power (soft shadows). Reflection is raytrace/phong.h's model.
+// power (soft shadows). Reflection is shading/phong.h's model.
 #include "engine/rng.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"

@@ -16,7 +16,7 @@
 //   mitchell  Mitchell-Netravali (B = C = 1/3) of 2x / r        a table of |f|; its negative
 //                                                               lobes give negative weights
 //
-// The arithmetic is raytrace/filter_table.h's, which the GPU renderer shares.
+// The arithmetic is shading/filter_table.h's, which the GPU renderer shares.
 // On the CPU a guide table stands in front of the tabulated filters' CDF
 // search: the binary search over 257 entries is a chain of eight dependent
 // loads for every axis of every camera sample, and the guide (the bin each of
@@ -29,7 +29,7 @@
 #include "engine/math.h"
 #include "engine/settings.h"
 #include "engine/status.h"
-#include "raytrace/filter_table.h"
+#include "shading/filter_table.h"
 
 namespace penumbra {
 

@@ -23,11 +23,11 @@
 #include "engine/rng.h"
 #include "engine/sampling.h"
 #include "raytrace/camera_sample.h"
-#include "raytrace/dielectric.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"
-#include "raytrace/media_stack.h"
-#include "raytrace/phong.h"
+#include "shading/dielectric.h"
+#include "shading/media_stack.h"
+#include "shading/phong.h"
 
 namespace penumbra {
 

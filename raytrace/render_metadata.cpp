@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "engine/render_checks.h"
-#include "raytrace/filter_table.h"
+#include "shading/filter_table.h"
 
 namespace penumbra {
 

@@ -22,7 +22,7 @@
 //
 // Each tree is walked depth-first with an explicit fixed-size stack: no
 // recursion and no heap per ray. Each node carries the stack of media its ray
-// is inside (raytrace/media_stack.h), so nested dielectrics see the right
+// is inside (shading/media_stack.h), so nested dielectrics see the right
 // pair of indices. The 16 trees of a 4x4 pixel block are walked in lockstep:
 // every step pops one node from each lane's stack and traces those rays as
 // one 16-ray packet, then their shadow rays as one packet per light sample
@@ -31,26 +31,26 @@
 // that order, so the image is the one a ray-at-a-time walk gives.
 //
 // The tree's rules (children, shadow rays, transparent shadows) are
-// raytrace/whitted_tree.h's, which the GPU wavefront renderer shares.
+// shading/whitted_tree.h's, which the GPU wavefront renderer shares.
 #include <algorithm>
 #include <new>
 
 #include "engine/rng.h"
 #include "raytrace/area_lights.h"
 #include "raytrace/camera_sample.h"
-#include "raytrace/dielectric.h"
 #include "raytrace/direct_lighting.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"
-#include "raytrace/media_stack.h"
-#include "raytrace/phong.h"
-#include "raytrace/whitted_tree.h"
+#include "shading/dielectric.h"
+#include "shading/media_stack.h"
+#include "shading/phong.h"
+#include "shading/whitted_tree.h"
 
 namespace penumbra {
 
 namespace {
 
-/// The fields of a hit that raytrace/whitted_tree.h's rules read.
+/// The fields of a hit that shading/whitted_tree.h's rules read.
 TreeSurface treeSurface(const SurfaceHit& h) { return {h.p, h.pError, h.ng, h.ns, h.material, h.frontFace}; }
 
 struct TreeNode {

@@ -25,6 +25,7 @@ if(PENUMBRA_OPENIMAGEIO)
   # as an independent reference link it themselves.
   penumbra_test_suite(engine penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
   penumbra_test_suite(csg penumbra::csg)
+  penumbra_test_suite(shading penumbra::shading)
   penumbra_test_suite(raytrace penumbra::raytrace embree TBB::tbb OpenImageIO::OpenImageIO)
   penumbra_test_suite(radiosity penumbra::radiosity TBB::tbb)
   penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <vector>
 
-#include "raytrace/dielectric.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/renderer.h"
 #include "raytrace/test_scenes.h"
+#include "shading/dielectric.h"
 
 namespace penumbra::test {
 namespace {

@@ -1,10 +1,10 @@
 // Snell, Fresnel and total internal reflection against values worked by hand,
 // and the media stack's choice of indices for glass in water.
-#include "raytrace/dielectric.h"
+#include "shading/dielectric.h"
 
 #include <gtest/gtest.h>
 
-#include "raytrace/media_stack.h"
+#include "shading/media_stack.h"
 
 namespace penumbra {
 namespace {

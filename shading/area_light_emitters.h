@@ -1,7 +1,7 @@
 #pragma once
 // The emitters of a Scene, gathered once for raytrace's AreaLights and the
-// GPU wavefront renderer's flattened scene (host code, header-only so that
-// cuda/ needs no link to raytrace). Emissive mesh and polygon triangles and
+// GPU wavefront renderer's flattened scene (host code, header-only, in
+// shading/ for both back ends). Emissive mesh and polygon triangles and
 // emissive analytic shapes each become one emitter, in that order; triangles
 // and polygons emit from their front face only (the design's rule), solids
 // outwards. Emissive infinite planes can not be sampled by area: they are
@@ -15,7 +15,7 @@
 #include "engine/sampling.h"
 #include "engine/scene.h"
 #include "engine/shape_intersect.h"
-#include "raytrace/area_light_sampling.h"
+#include "shading/area_light_sampling.h"
 
 namespace penumbra {
 

@@ -14,9 +14,9 @@
 #include "engine/material.h"
 #include "engine/math.h"
 #include "engine/ray.h"
-#include "raytrace/dielectric.h"
-#include "raytrace/media_stack.h"
-#include "raytrace/phong.h"
+#include "shading/dielectric.h"
+#include "shading/media_stack.h"
+#include "shading/phong.h"
 
 namespace penumbra {
 

@@ -5,7 +5,7 @@
 // is turned into one per solid angle at the lit point. The emitters lie in a
 // flat array behind raw pointers (host or device memory alike); an emissive
 // analytic shape is looked up by index in the caller's own shape table,
-// which differs between the two renderers. raytrace/area_light_emitters.h
+// which differs between the two renderers. shading/area_light_emitters.h
 // gathers the emitters from a Scene.
 #include <cstdint>
 
