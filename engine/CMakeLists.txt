@@ -1,6 +1,6 @@
 penumbra_library(engine
-  PUBLIC_DEPS glm::glm
-  PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt assimp::assimp TBB::tbb PNG::PNG ${CMAKE_DL_LIBS})
+  PUBLIC_DEPS glm::glm nlohmann_json::nlohmann_json
+  PRIVATE_DEPS spdlog::spdlog fmt::fmt assimp::assimp TBB::tbb PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
 
 # OpenImageIO lives in a plugin that the engine loads on first use

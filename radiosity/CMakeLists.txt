@@ -1,6 +1,6 @@
 penumbra_library(radiosity
   PUBLIC_DEPS penumbra::engine penumbra::raytrace penumbra::cuda
-  PRIVATE_DEPS TBB::tbb spdlog::spdlog fmt::fmt)
+  PRIVATE_DEPS penumbra::csg TBB::tbb spdlog::spdlog fmt::fmt)
 
 # The gather kernels must round every product and sum as the scalar definition
 # does (gather_kernels.h). The AVX-512 functions are compiled for a target with

@@ -1,3 +1,3 @@
 penumbra_library(raytrace
-  PUBLIC_DEPS penumbra::engine penumbra::csg penumbra::shading
-  PRIVATE_DEPS embree TBB::tbb spdlog::spdlog fmt::fmt)
+  PUBLIC_DEPS penumbra::engine penumbra::csg penumbra::shading embree
+  PRIVATE_DEPS TBB::tbb spdlog::spdlog fmt::fmt)
