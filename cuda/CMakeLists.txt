@@ -16,11 +16,11 @@ set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.cpp)
+file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 if(PENUMBRA_HAVE_CUDA)
   file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda\\.cpp$")
   list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda_wide\\.cpp$")
-  file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
@@ -45,3 +45,5 @@ set_target_properties(penumbra_cuda PROPERTIES EXPORT_NAME cuda)
 target_include_directories(penumbra_cuda PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/penumbra>)
 penumbra_warnings(penumbra_cuda)
 install(TARGETS penumbra_cuda EXPORT penumbraTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Its headers under include/penumbra/cuda/, as every library's (radiosity/'s include them).
+install(FILES ${cuda_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/cuda)
