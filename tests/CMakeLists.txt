@@ -34,3 +34,9 @@ penumbra_test_suite(cuda penumbra::engine penumbra::raytrace penumbra::cuda penu
 if(TARGET cli_tests)
   add_dependencies(cli_tests penumbra)
 endif()
+
+# The layers (engine <- csg, shading <- raytrace, cuda <- radiosity <- tools):
+# no folder includes a header of a target it does not link, and each links
+# what it includes. The graph is written once, in tools/check_layers.sh.
+add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES LABELS layers)
