@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "cuda/wavefront_stages.h"
-#include "raytrace/area_light_emitters.h"
-#include "raytrace/filter_table.h"
-#include "raytrace/render_checks.h"
+#include "engine/render_checks.h"
+#include "shading/area_light_emitters.h"
+#include "shading/filter_table.h"
 
 namespace penumbra::cuda {
 

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include "raytrace/filter_table.h"
-#include "raytrace/render_checks.h"
+#include "engine/render_checks.h"
+#include "shading/filter_table.h"
 
 namespace penumbra {
 

@@ -24,12 +24,19 @@ if(PENUMBRA_OPENIMAGEIO)
   # The engine loads OpenImageIO as a plugin; tests that read files with it
   # as an independent reference link it themselves.
   penumbra_test_suite(engine penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
-  penumbra_test_suite(csg penumbra::csg)
-  penumbra_test_suite(raytrace penumbra::raytrace embree TBB::tbb OpenImageIO::OpenImageIO)
-  penumbra_test_suite(radiosity penumbra::radiosity TBB::tbb)
+  penumbra_test_suite(csg penumbra::engine penumbra::csg)
+  penumbra_test_suite(shading penumbra::shading)
+  penumbra_test_suite(raytrace penumbra::engine penumbra::shading penumbra::raytrace embree OpenImageIO::OpenImageIO)
+  penumbra_test_suite(radiosity penumbra::engine penumbra::raytrace penumbra::radiosity)
   penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 endif()
-penumbra_test_suite(cuda fmt::fmt spdlog::spdlog penumbra::cuda penumbra::raytrace penumbra::radiosity)
+penumbra_test_suite(cuda penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity)
 if(TARGET cli_tests)
   add_dependencies(cli_tests penumbra)
 endif()
+
+# The layers (engine <- csg, shading <- raytrace, cuda <- radiosity <- tools):
+# no folder includes a header of a target it does not link, and each links
+# what it includes. The graph is written once, in tools/check_layers.sh.
+add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES LABELS layers)
