@@ -114,14 +114,13 @@ std::uint64_t AovTile::addSamples(const RenderContext& context, std::uint32_t sa
 }
 
 void AovTile::writeTo(std::vector<ImageLayer>& layers, const TileRect& window, const FilmTile& film) const {
-  const int imageWidth = window.width();
   const auto put = [&](std::string_view name, auto&& valueAt) {
     ImageLayer* layer = findLayer(layers, name);
     if (!layer) return;
     const std::size_t channels = layer->channels.size();
     for (int y = rect_.y0; y < rect_.y1; ++y)
       for (int x = rect_.x0; x < rect_.x1; ++x) {
-        const std::size_t out = (std::size_t(y - window.y0) * std::size_t(imageWidth) + std::size_t(x - window.x0));
+        const std::size_t out = window.index(x, y);
         valueAt(x, y, &layer->values[out * channels]);
       }
   };

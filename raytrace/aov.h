@@ -56,9 +56,7 @@ class AovTile {
   void writeTo(std::vector<ImageLayer>& layers, const TileRect& window, const FilmTile& film) const;
 
  private:
-  std::size_t index(int x, int y) const {
-    return std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
-  }
+  std::size_t index(int x, int y) const { return rect_.index(x, y); }
 
   TileRect rect_;
   AovSet aovs_;

@@ -23,6 +23,8 @@ struct TileRect {
   int width() const { return x1 - x0; }
   int height() const { return y1 - y0; }
   bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  /// Row-major index of pixel (x, y), which must lie inside, among the rectangle's pixels.
+  std::size_t index(int x, int y) const { return std::size_t(y - y0) * std::size_t(width()) + std::size_t(x - x0); }
 };
 
 /// The accumulators of one tile's pixels.
@@ -59,9 +61,7 @@ class FilmTile {
   Rgb variance(int x, int y) const;
 
  private:
-  std::size_t index(int x, int y) const {
-    return std::size_t(y - rect_.y0) * std::size_t(rect_.width()) + std::size_t(x - rect_.x0);
-  }
+  std::size_t index(int x, int y) const { return rect_.index(x, y); }
   void addMoments(std::size_t i, const DVec3& radiance, double weight);
 
   TileRect rect_;
