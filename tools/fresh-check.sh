@@ -42,12 +42,15 @@ if [[ $(id -u) -ne 0 ]]; then
   die 2 "must run as root (it runs debootstrap, chroot and mount): sudo tools/fresh-check.sh ${1:-}"
 fi
 
-# A private mount namespace: the root's mounts never show on the host, and
-# the kernel drops them with this process even if it is killed outright
-# (SIGKILL runs no trap). The EXIT trap below still unmounts them itself.
+# Private mount and PID namespaces: the root's mounts never show on the
+# host, and if this run is killed outright (SIGKILL, which runs no trap; a CI
+# job's timeout) the kernel kills every process it started, the chroot's
+# included, and drops the mounts with them. The EXIT trap below still stops
+# the steps and unmounts in order on every other way out.
 if [[ "${_PENUMBRA_FRESH_NS:-}" != 1 ]]; then
   command -v unshare >/dev/null || die 3 "unshare (util-linux) is missing"
-  exec unshare --mount --propagation private env _PENUMBRA_FRESH_NS=1 "$BASH" "$script" "$@"
+  exec unshare --mount --propagation private --pid --fork --kill-child --mount-proc \
+    env _PENUMBRA_FRESH_NS=1 "$BASH" "$script" "$@"
 fi
 
 ref=${1:-${PENUMBRA_FRESH_REF:-HEAD}}
@@ -112,17 +115,31 @@ tarball=$cache/fresh-root-$suite-$cache_key.tar.gz
 
 # ---- run state, and the cleanup that must happen however the run ends
 
+mounts_under() {  # deepest first, so nested mounts go before their parents
+  awk -v p="$1/" 'index($5, p) == 1 { print $5 }' /proc/self/mountinfo | sort -r
+}
+
+# A run killed outright leaves its work folder behind; its mounts went with
+# its namespaces, so it is only files. A live run holds the lock in its
+# folder (the minute's grace covers one that has not taken it yet).
+for old in "$tmpbase"/penumbra-fresh.*/; do
+  old=${old%/}
+  if [[ -f "$old/lock" && ! -f "$old/keep" && -n "$(find "$old/lock" -mmin +1)" ]] &&
+    flock -n "$old/lock" true && [[ -z "$(mounts_under "$old")" ]]; then
+    echo "fresh-check: removing $old, left by a run that was killed"
+    rm -rf --one-file-system "$old"
+  fi
+done
+
 stamp=$(date -u +%Y%m%dT%H%M%SZ)
 logdir=$logs/$stamp-${sha:0:10}
 mkdir -p "$logdir" "$cache"
 work=$(mktemp -d "$tmpbase/penumbra-fresh.XXXXXX")
+exec 8>"$work/lock"
+flock 8
 root=$work/root
 clone=/root/penumbra  # inside the root: where a newcomer's `git clone` lands
 step_pid=""
-
-mounts_under() {  # deepest first, so nested mounts go before their parents
-  awk -v p="$1/" 'index($5, p) == 1 { print $5 }' /proc/self/mountinfo | sort -r
-}
 
 stop_step() {
   [[ -n "$step_pid" ]] || return 0
@@ -162,6 +179,7 @@ cleanup() {
     echo "fresh-check: could not unmount everything under $work; left it in place" >&2
     ((status != 0)) || status=3
   elif [[ "${PENUMBRA_FRESH_KEEP:-0}" == 1 ]]; then
+    touch "$work/keep"
     echo "fresh-check: kept $work (PENUMBRA_FRESH_KEEP=1)"
   else
     rm -rf --one-file-system "$work"
@@ -189,7 +207,7 @@ run_step() {  # name, log file name, command...
   step_log=$logdir/$2
   shift 2
   printf '  %-34s' "$name" | tee -a "$summary"
-  setsid "$@" >"$step_log" 2>&1 </dev/null &
+  setsid "$@" >"$step_log" 2>&1 </dev/null 8>&- &
   step_pid=$!
   wait "$step_pid" || status=$?
   step_pid=""
