@@ -14,6 +14,7 @@
 #
 # Environment:
 #   PENUMBRA_FRESH_KEEP=1      keep the work folder (root and clone) for a look afterwards
+#   PENUMBRA_FRESH_TMPFS=0     work on disk even when there is memory for a tmpfs (12 GiB free)
 #   PENUMBRA_FRESH_REBUILD=1   bootstrap the base root again although a cached one exists
 #   PENUMBRA_FRESH_CACHE=DIR   base-root tarballs and downloaded .debs (default /var/cache/penumbra)
 #   PENUMBRA_FRESH_LOGS=DIR    one folder of step logs per run (default /var/log/penumbra/fresh-check)
@@ -137,7 +138,7 @@ mkdir -p "$logdir" "$cache"
 work=$(mktemp -d "$tmpbase/penumbra-fresh.XXXXXX")
 exec 8>"$work/lock"
 flock 8
-root=$work/root
+root=$work/root  # or under the tmpfs, below
 clone=/root/penumbra  # inside the root: where a newcomer's `git clone` lands
 step_pid=""
 
@@ -188,6 +189,19 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'echo; echo "fresh-check: interrupted; cleaning up" >&2; exit 130' INT TERM HUP
+
+# The root, its packages and both builds (about 2.5 GB, 60,000 files) in
+# memory when there is room: dpkg's many fsyncs and removing the files again
+# cost minutes on a disk, and a tmpfs goes with the namespace however the run
+# ends. What is checked is the same either way.
+scratch="on disk in $work"
+if [[ "${PENUMBRA_FRESH_KEEP:-0}" != 1 && "${PENUMBRA_FRESH_TMPFS:-1}" == 1 ]] &&
+  (($(awk '/^MemAvailable:/ { print int($2 / 1048576) }' /proc/meminfo) >= 12)); then
+  mkdir "$work/t"
+  mount -t tmpfs -o size=8g,mode=0755 fresh-work "$work/t"
+  root=$work/t/root
+  scratch="in memory (tmpfs)"
+fi
 
 # Old runs' logs and .debs no release still ships pile up otherwise.
 ls -1dt "$logs"/*/ 2>/dev/null | tail -n +21 | xargs -r rm -rf
@@ -260,7 +274,7 @@ in_root() {  # log name, step name, command line run in the clone
 }
 
 say "fresh-check: ${sha:0:10} ($ref: $subject)"
-say "fresh-check: in a fresh Debian 12 root; logs in $logdir"
+say "fresh-check: in a fresh Debian 12 root, $scratch; logs in $logdir"
 t_start=$SECONDS
 
 command -v debootstrap >/dev/null || {
