@@ -159,9 +159,8 @@ stop_step() {
 kill_chroot_processes() {
   local p
   for p in /proc/[0-9]*; do
-    [[ "$(readlink "$p/root" 2>/dev/null)" == "$root" ]] && kill -KILL "${p#/proc/}" 2>/dev/null
+    if [[ "$(readlink "$p/root" 2>/dev/null)" == "$root" ]]; then kill -KILL "${p#/proc/}" 2>/dev/null || true; fi
   done
-  return 0
 }
 
 cleanup() {
@@ -188,7 +187,13 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
-trap 'echo; echo "fresh-check: interrupted; cleaning up" >&2; exit 130' INT TERM HUP
+on_signal() {
+  echo
+  echo "fresh-check: interrupted; cleaning up" >&2
+  if [[ -n "${summary:-}" ]]; then echo " interrupted" >>"$summary"; fi
+  exit 130
+}
+trap on_signal INT TERM HUP
 
 # The root, its packages and both builds (about 2.5 GB, 60,000 files) in
 # memory when there is room: dpkg's many fsyncs and removing the files again
@@ -267,7 +272,7 @@ fail() {  # status, step, reason
 export repo cache root suite base_include mirror security_mirror tarball clone sha
 export -f bootstrap_root git_repo
 host_step() { run_step "$1" "$2" "$BASH" -c "set -euo pipefail; $3"; }
-in_root() {  # log name, step name, command line run in the clone
+in_root() {  # step name, log file name, command line to run in the clone
   run_step "$1" "$2" chroot "$root" /usr/bin/env -i HOME=/root USER=root LOGNAME=root \
     SHELL=/bin/bash PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     /bin/bash -lc "cd $clone && $3"
@@ -345,7 +350,7 @@ host_step "git clone ${sha:0:10}" 2-clone.log '
   # The newcomer has no CUDA, so none may be visible in the root.
   chroot "$root" /bin/sh -c "! command -v nvcc && [ ! -e /usr/local/cuda ]" ||
     { echo "CUDA is visible in the root"; exit 1; }
-' || fail 3 "git clone" "could not clone ${sha:0:10} into the root"
+' || fail 3 "git clone" "$(grep -v '^[[:space:]]*$' "$step_log" | tail -n 1)"
 
 in_root "tools/setup.sh (README 1)" 3-setup.log "tools/setup.sh" ||
   fail 1 "tools/setup.sh" "$(failure_reason "$step_log")"
