@@ -168,7 +168,7 @@ struct CollapseItem {
 Result<GpuWideBvh> buildGpuWideBvh(const GpuBvh& binary, const WideBvhOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Result<std::vector<TreeNode>> read = readBinaryTree(binary);
-  if (!read.ok()) return Error{read.error().message};
+  if (!read.ok()) return read.error();
   const std::vector<TreeNode>& tree = read.value();
   const std::size_t mergeUpTo = std::size_t(std::clamp(options.mergeLeavesUpTo, 0, kMaxWideLeafTriangles));
   // A wide leaf: a binary leaf, or (merging) a whole subtree of few triangles.

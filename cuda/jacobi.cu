@@ -466,9 +466,9 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
     slot->rowBegin = int(std::min(n, g * std::size_t(system.blockRows)));
     slot->rowEnd = int(std::min(n, (g + 1) * std::size_t(system.blockRows)));
     system.slots.push_back(std::move(slot));
-    if (Status s = system.upload(*system.slots.back(), f, rho, emission, scale); !s) return Error{s.message()};
+    if (Status s = system.upload(*system.slots.back(), f, rho, emission, scale); !s) return s.error();
   }
-  if (Status s = system.prepareExchange(options.disableNccl); !s) return Error{s.message()};
+  if (Status s = system.prepareExchange(options.disableNccl); !s) return s.error();
 
   JacobiResult result;
   result.devices = devices.value();
@@ -497,7 +497,7 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
   CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
   CUDA_CHECK(cudaEventDestroy(start));
   CUDA_CHECK(cudaEventDestroy(stop));
-  if (!failure) return Error{failure.message()};
+  if (!failure) return failure.error();
   result.msPerIteration = double(ms) / double(result.iterations + 1);  // the last launch ran too
 
   result.radiosity.resize(3 * n);

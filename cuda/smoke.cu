@@ -20,9 +20,9 @@ Result<std::vector<float>> runKernel(const std::vector<Sphere>& spheres, const s
   DeviceBuffer<Sphere> deviceSpheres;
   DeviceBuffer<Ray> deviceRays;
   DeviceBuffer<float> deviceNearest;
-  if (Status s = deviceSpheres.upload(spheres); !s) return Error{s.message()};
-  if (Status s = deviceRays.upload(rays); !s) return Error{s.message()};
-  if (Status s = deviceNearest.allocate(rays.size()); !s) return Error{s.message()};
+  if (Status s = deviceSpheres.upload(spheres); !s) return s.error();
+  if (Status s = deviceRays.upload(rays); !s) return s.error();
+  if (Status s = deviceNearest.allocate(rays.size()); !s) return s.error();
 
   constexpr int kThreadsPerBlock = 128;
   const int rayCount = int(rays.size());
@@ -32,7 +32,7 @@ Result<std::vector<float>> runKernel(const std::vector<Sphere>& spheres, const s
   CUDA_CHECK_LAUNCH(closestSphereHitKernel);
 
   std::vector<float> nearest;
-  if (Status s = deviceNearest.download(nearest); !s) return Error{s.message()};
+  if (Status s = deviceNearest.download(nearest); !s) return s.error();
   return nearest;
 }
 

@@ -67,9 +67,9 @@ Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh& b
   auto impl = std::make_unique<Impl>();
   impl->device = device;
   CUDA_CHECK(cudaSetDevice(device));
-  if (Status s = impl->nodes.upload(bvh.nodes); !s) return Error{s.message()};
-  if (Status s = impl->triangles.upload(bvh.triangles); !s) return Error{s.message()};
-  if (Status s = impl->counter.allocate(1); !s) return Error{s.message()};
+  if (Status s = impl->nodes.upload(bvh.nodes); !s) return s.error();
+  if (Status s = impl->triangles.upload(bvh.triangles); !s) return s.error();
+  if (Status s = impl->counter.allocate(1); !s) return s.error();
   CUDA_CHECK(cudaEventCreate(&impl->start));
   CUDA_CHECK(cudaEventCreate(&impl->stop));
   int sms = 0, perSm = 0;

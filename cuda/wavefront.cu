@@ -129,11 +129,11 @@ Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene& scene, int device
   rows.y1 = y1;
   rows.device = deviceDescription(device);
   DeviceScene deviceScene;
-  if (Status s = deviceScene.upload(scene); !s) return Error{s.message()};
+  if (Status s = deviceScene.upload(scene); !s) return s.error();
   DeviceBackend backend;
-  if (Status s = backend.init(); !s) return Error{s.message()};
+  if (Status s = backend.init(); !s) return s.error();
   WavefrontDriver<DeviceBackend> driver(backend, deviceScene.view(), y0, y1, maxPathsPerWave);
-  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return Error{s.message()};
+  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return s.error();
   return Result<WavefrontRows>(std::move(rows));
 }
 

@@ -71,7 +71,7 @@ Result<WavefrontRows> renderRowsOnHost(const WavefrontScene& scene, std::uint32_
   rows.y0 = y0;
   rows.y1 = y1;
   rows.device = "host (the wavefront stages on one CPU thread)";
-  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return Error{s.message()};
+  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return s.error();
   return Result<WavefrontRows>(std::move(rows));
 }
 

@@ -91,9 +91,9 @@ Status buildTriangles(const Scene& scene, WavefrontScene& out) {
 }  // namespace
 
 Result<WavefrontScene> prepareWavefrontScene(const Scene& scene, const RenderSettings& settings) {
-  if (Status s = checkSupported(scene, settings); !s) return Error{s.message()};
+  if (Status s = checkSupported(scene, settings); !s) return s.error();
   WavefrontScene out;
-  if (Status s = buildTriangles(scene, out); !s) return Error{s.message()};
+  if (Status s = buildTriangles(scene, out); !s) return s.error();
   for (const ShapeInstance& s : scene.shapes) {
     if (s.material >= scene.materials.size())
       return Error{"shape \"" + s.name + "\" names material " + std::to_string(s.material) + " of " +

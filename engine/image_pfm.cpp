@@ -37,7 +37,7 @@ Result<Image> decodePfm(const std::filesystem::path& file) {
   if (scale == 0) return Error{"the PFM scale is 0 (it must be -1 for little-endian or 1 for big-endian data)"};
   in.get();  // the single whitespace byte that ends the header
   const int channels = magic == "PF" ? 3 : 1;
-  if (Status s = checkBufferFits(width, height, channels, int(sizeof(float))); !s) return Error{s.message()};
+  if (Status s = checkBufferFits(width, height, channels, int(sizeof(float))); !s) return s.error();
 
   std::vector<float> data(std::size_t(width) * std::size_t(height) * std::size_t(channels));
   in.read(reinterpret_cast<char*>(data.data()), std::streamsize(data.size() * sizeof(float)));

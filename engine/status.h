@@ -39,6 +39,9 @@ class Status {
   bool ok() const { return !error_; }
   explicit operator bool() const { return ok(); }
   const std::string& message() const { return error_->message; }
+  /// The failure itself, so that a Result-returning caller passes it on as
+  /// it is: `if (Status s = step(); !s) return s.error();`.
+  const Error& error() const { return *error_; }
 
  private:
   std::optional<Error> error_;

@@ -10,7 +10,7 @@ namespace penumbra {
 
 Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFactorMatrix& f,
                                   const SolveOptions& options) {
-  if (Status s = checkSolvable(system, f); !s) return Error{s.message()};
+  if (Status s = checkSolvable(system, f); !s) return s.error();
   Solution solution;
   if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();

@@ -169,7 +169,7 @@ Result<FormFactorMatrix> computeRaycastFormFactorsOnGpu(const Scene& scene, cons
   if (devices.empty()) {
     BatchTracer tracer(bvh.value(), nullptr);
     std::uint64_t rays = 0;
-    if (Status s = worker.rows(0, n, tracer, fig, rays); !s) return Error{s.message()};
+    if (Status s = worker.rows(0, n, tracer, fig, rays); !s) return s.error();
     counters.rays += rays;
     fig.traceSeconds = tracer.seconds();
     return f;
@@ -187,7 +187,7 @@ Result<FormFactorMatrix> computeRaycastFormFactorsOnGpu(const Scene& scene, cons
     threads.emplace_back([&, g] {
       Result<std::unique_ptr<cuda::OcclusionTracer>> device = cuda::OcclusionTracer::create(bvh.value(), devices[g]);
       if (!device) {
-        status[g] = Error{device.error().message};
+        status[g] = device.error();
         return;
       }
       BatchTracer tracer(bvh.value(), std::move(device.value()));
@@ -196,7 +196,7 @@ Result<FormFactorMatrix> computeRaycastFormFactorsOnGpu(const Scene& scene, cons
     });
   for (std::thread& t : threads) t.join();
   for (std::size_t g = 0; g < count; ++g) {
-    if (!status[g]) return Error{status[g].message()};
+    if (!status[g]) return status[g].error();
     counters.rays += rays[g];
     fig.traceSeconds += seconds[g];
     fig.sampleSeconds += parts[g].sampleSeconds;

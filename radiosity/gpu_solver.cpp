@@ -30,7 +30,7 @@ Status checkGpuSolve(const std::string& solver, const GpuOptions& gpu) {
 
 Result<Solution> solveJacobiOnGpu(const RadiositySystem& system, const FormFactorMatrix& f, const SolveOptions& options,
                                   const GpuOptions& gpu, Stats* stats) {
-  if (Status s = checkSolvable(system, f); !s) return Error{s.message()};
+  if (Status s = checkSolvable(system, f); !s) return s.error();
   Solution solution;
   if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();

@@ -63,11 +63,11 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   const RadiositySettings& settings = options.settings;
   if (settings.solver != "jacobi" && settings.solver != "gauss-seidel" && settings.solver != "southwell")
     return Error{"unknown solver '" + settings.solver + "'; use jacobi, gauss-seidel or southwell"};
-  if (Status s = validateSettings(settings); !s) return Error{s.message()};
+  if (Status s = validateSettings(settings); !s) return s.error();
   if (options.device != "cpu" && options.device != "cuda")
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
-    if (Status s = checkGpuSolve(settings.solver, options.gpu); !s) return Error{s.message()};
+    if (Status s = checkGpuSolve(settings.solver, options.gpu); !s) return s.error();
   const bool gpuFormFactors = options.device == "cuda" && settings.formFactors == "raycast";
 
   if (settings.adaptiveThreshold > 0.0 && !options.mesh) return solveRadiosityAdaptive(scene, options, diagnostics);

@@ -27,7 +27,7 @@ Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns
                                 const SolveOptions& options) {
   const FormFactorMatrix* dense = columns.dense();
   if (dense)
-    if (Status s = checkSolvable(system, *dense); !s) return Error{s.message()};
+    if (Status s = checkSolvable(system, *dense); !s) return s.error();
   Solution solution;
   if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();

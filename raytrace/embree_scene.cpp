@@ -61,7 +61,7 @@ EmbreeScene::~EmbreeScene() {
 Result<std::unique_ptr<EmbreeScene>> EmbreeScene::build(const Scene& scene, EmbreeBuildOptions options) {
   std::unique_ptr<EmbreeScene> es(new EmbreeScene(scene, options));
   try {
-    if (Status s = es->buildAll(); !s) return Error{s.message()};
+    if (Status s = es->buildAll(); !s) return s.error();
   } catch (const std::bad_alloc&) {
     return Error{"out of memory while building the ray-tracing acceleration structure"};
   }

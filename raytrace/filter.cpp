@@ -7,7 +7,7 @@
 namespace penumbra {
 
 Result<Filter> Filter::make(FilterKind kind, float radius) {
-  if (Status s = checkFilterRadius(kind, radius); !s) return Error{s.message()};
+  if (Status s = checkFilterRadius(kind, radius); !s) return s.error();
   return Filter(kind, radius);
 }
 

@@ -113,9 +113,9 @@ namespace {
 
 Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& settings = options.settings;
-  if (Status s = checkRenderSettings(scene, settings); !s) return Error{s.message()};
+  if (Status s = checkRenderSettings(scene, settings); !s) return s.error();
   if (options.crop)
-    if (Status s = checkCrop(scene.camera, *options.crop); !s) return Error{s.message()};
+    if (Status s = checkCrop(scene.camera, *options.crop); !s) return s.error();
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
   Result<std::unique_ptr<Integrator>> made =
@@ -250,7 +250,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     out.image = film.takeImage();
     out.image.layers = std::move(layers);
   });
-  if (!failure) return Error{failure.message()};
+  if (!failure) return failure.error();
   return Result<RenderOutput>(std::move(out));
 }
 

@@ -139,7 +139,7 @@ Result<Image> decode(const std::filesystem::path& file,
   const int channels = spec.nchannels;
   if (spec.deep) return Error{"deep images are not supported"};
   if (channels < 1) return Error{"the file has no channels"};
-  if (Status s = checkFits(spec.width, spec.height, channels, int(sizeof(float))); !s) return Error{s.message()};
+  if (Status s = checkFits(spec.width, spec.height, channels, int(sizeof(float))); !s) return s.error();
 
   try {
     std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(channels));

@@ -239,11 +239,11 @@ void wideLayoutRows(const char* name, const GpuBvh& binary, const RayKinds& kind
     if (closest) {
       Result<std::vector<GpuHit>> hits = traceClosest(binary, kinds[k]);
       if (hits) twoHits[k] = std::move(hits.value());
-      else traced = Error{hits.error().message};
+      else traced = hits.error();
     } else {
       Result<std::vector<std::uint8_t>> occluded = traceAny(binary, kinds[k]);
       if (occluded) twoOccluded[k] = std::move(occluded.value());
-      else traced = Error{occluded.error().message};
+      else traced = occluded.error();
     }
     if (!traced) { std::printf("error: %s\n", traced.message().c_str()); allPassed = false; return; }
   }
