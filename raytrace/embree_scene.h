@@ -29,6 +29,10 @@ namespace penumbra {
 
 struct EmbreeCsg;  // the CSG trees' user geometry, raytrace/embree_csg.h
 
+/// The rays intersect16 and occluded16 trace at once (Embree's widest
+/// packet): the lanes of one 4x4 pixel block.
+inline constexpr int kPacketWidth = 16;
+
 /// What Embree reports for a hit, before any shading data is looked up. A
 /// plain aggregate, so that arrays of them cost nothing to declare: the
 /// queries below write every field, hit or miss.

@@ -85,14 +85,16 @@ class WhittedIntegrator final : public Integrator {
   }
 
  private:
+  // A block is 4x4 pixels, lane i at (i & 3, i >> 2) of it.
+  static_assert(kPacketWidth == 4 * 4);
   struct Block {
-    int px[16], py[16];
-    bool inside[16];
+    int px[kPacketWidth], py[kPacketWidth];
+    bool inside[kPacketWidth];
   };
   /// The 16 lanes' ray trees: per lane a stack of nodes still to trace.
   struct Trees {
-    TreeSlot stack[16][kWhittedMaxTreeDepth + 2];
-    int size[16];
+    TreeSlot stack[kPacketWidth][kWhittedMaxTreeDepth + 2];
+    int size[kPacketWidth];
   };
   /// Traces sample `s` (of pattern `count`) for the active lanes and adds it to the film.
   void traceSamples(const RenderContext& context, const Block& block, const bool* active, std::uint32_t s,
@@ -129,35 +131,35 @@ void WhittedIntegrator::renderTile(const TileContext& tile, TileBuffer& out) con
   for (int by = r.y0; by < r.y1; by += 4)
     for (int bx = r.x0; bx < r.x1; bx += 4) {
       Block block;
-      for (int i = 0; i < 16; ++i) {
+      for (int i = 0; i < kPacketWidth; ++i) {
         block.px[i] = bx + (i & 3);
         block.py[i] = by + (i >> 2);
         block.inside[i] = r.contains(block.px[i], block.py[i]);
       }
-      std::uint64_t nodes[16] = {};
-      float lo[16], hi[16];
-      std::fill(lo, lo + 16, kInfinity);
-      std::fill(hi, hi + 16, 0.0f);
-      Rgb radiance[16];
+      std::uint64_t nodes[kPacketWidth] = {};
+      float lo[kPacketWidth], hi[kPacketWidth];
+      std::fill(lo, lo + kPacketWidth, kInfinity);
+      std::fill(hi, hi + kPacketWidth, 0.0f);
+      Rgb radiance[kPacketWidth];
       for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
         traceSamples(context, block, block.inside, s, spp, out, radiance, nodes);
-        for (int i = 0; i < 16; ++i) {
+        for (int i = 0; i < kPacketWidth; ++i) {
           lo[i] = std::min(lo[i], luminance(radiance[i]));
           hi[i] = std::max(hi[i], luminance(radiance[i]));
         }
       }
       if (threshold > 0.0f) {
         // Mitchell's contrast (max - min) / (max + min) of the first round decides.
-        bool refine[16];
-        for (int i = 0; i < 16; ++i) {
+        bool refine[kPacketWidth];
+        for (int i = 0; i < kPacketWidth; ++i) {
           refine[i] = block.inside[i] && hi[i] > 0.0f && (hi[i] - lo[i]) / (hi[i] + lo[i]) > threshold;
           out.rays.adaptivePixels += refine[i] ? 1 : 0;
         }
-        if (std::any_of(refine, refine + 16, [](bool b) { return b; }))
+        if (std::any_of(refine, refine + kPacketWidth, [](bool b) { return b; }))
           for (std::uint32_t s = spp; s < spp * kWhittedAdaptiveRounds; ++s)
             traceSamples(context, block, refine, s, spp, out, radiance, nodes);
       }
-      for (int i = 0; i < 16; ++i) {
+      for (int i = 0; i < kPacketWidth; ++i) {
         if (!block.inside[i]) continue;
         // A pixel counts once, in its first pass; its nodes add up over the passes.
         out.rays.treePixels += tile.sampleBegin == 0 ? 1 : 0;
@@ -171,11 +173,11 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
                                      std::uint32_t s, std::uint32_t count, TileBuffer& out, Rgb* radiance,
                                      std::uint64_t* nodes) const {
   const std::uint32_t width = std::uint32_t(context.scene->camera.width);
-  Pcg32 rngs[16];
-  Ray rays[16];
-  float weights[16] = {};
+  Pcg32 rngs[kPacketWidth];
+  Ray rays[kPacketWidth];
+  float weights[kPacketWidth] = {};
   int lanes = 0;
-  for (int i = 0; i < 16; ++i) {
+  for (int i = 0; i < kPacketWidth; ++i) {
     radiance[i] = Rgb(0.0f);
     if (!active[i]) continue;
     ++lanes;
@@ -185,15 +187,15 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     rays[i] = c.ray;
     weights[i] = c.filterWeight;
   }
-  RayHit hits[16];
+  RayHit hits[kPacketWidth];
   context.embree->intersect16(rays, active, hits, Coherence::Coherent);
   out.rays.primary += std::uint64_t(lanes);
 
   // Trees is large but only its used slots are touched: no per-sample clearing.
   Trees trees;
-  TreeNode node[16];  // default-initialised: every media stack starts empty
-  bool live[16];
-  for (int i = 0; i < 16; ++i) {
+  TreeNode node[kPacketWidth];  // default-initialised: every media stack starts empty
+  bool live[kPacketWidth];
+  for (int i = 0; i < kPacketWidth; ++i) {
     trees.size[i] = 0;
     live[i] = active[i];
     if (!live[i]) continue;
@@ -203,11 +205,11 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     node[i].weight = Rgb(1.0f);
     node[i].depth = 0;
   }
-  Ray next[16];
+  Ray next[kPacketWidth];
   for (bool first = true;; first = false) {
     if (!first) {
       int traced = 0;
-      for (int i = 0; i < 16; ++i) {
+      for (int i = 0; i < kPacketWidth; ++i) {
         live[i] = trees.size[i] > 0;
         if (!live[i]) continue;
         node[i] = trees.stack[i][--trees.size[i]].node;
@@ -218,10 +220,10 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
       context.embree->intersect16(next, live, hits, Coherence::Incoherent);
       out.rays.secondary += std::uint64_t(traced);
     }
-    for (int i = 0; i < 16; ++i) nodes[i] += live[i] ? 1 : 0;
+    for (int i = 0; i < kPacketWidth; ++i) nodes[i] += live[i] ? 1 : 0;
     shadeStep(context, node, hits, live, rngs, radiance, trees, out.rays);
   }
-  for (int i = 0; i < 16; ++i)
+  for (int i = 0; i < kPacketWidth; ++i)
     if (active[i]) out.film.addSample(block.px[i], block.py[i], radiance[i], weights[i]);
 }
 
@@ -233,12 +235,12 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
   const RenderSettings& settings = context.settings;
   const int maxDepth = std::min(settings.maxDepth, kWhittedMaxTreeDepth);
 
-  SurfaceHit surfaces[16];
-  MaterialSlot locals[16];
-  ShadingPoint points[16];
-  Rgb weights[16];
-  bool hit[16], lit[16];
-  for (int i = 0; i < 16; ++i) {
+  SurfaceHit surfaces[kPacketWidth];
+  MaterialSlot locals[kPacketWidth];
+  ShadingPoint points[kPacketWidth];
+  Rgb weights[kPacketWidth];
+  bool hit[kPacketWidth], lit[kPacketWidth];
+  for (int i = 0; i < kPacketWidth; ++i) {
     hit[i] = live[i] && hits[i].hit();  // the background is black
     lit[i] = false;
     if (!hit[i]) continue;
@@ -263,10 +265,10 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
     points[i] = makeShadingPoint(h, n.ray, *shaded);
     lit[i] = true;
   }
-  Rgb direct[16];
+  Rgb direct[kPacketWidth];
   localLight16(context, points, lit, rngs, direct, rays);
 
-  for (int i = 0; i < 16; ++i) {
+  for (int i = 0; i < kPacketWidth; ++i) {
     if (!hit[i]) continue;
     const TreeNode& n = node[i];
     const SurfaceHit& h = surfaces[i];
@@ -305,14 +307,14 @@ Rgb reflected(const ShadingPoint& sp, const Vec3& wi) { return reflectedLight(*s
 
 void WhittedIntegrator::localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active,
                                      Pcg32* rngs, Rgb* sums, RayCounters& rays) const {
-  for (int i = 0; i < 16; ++i) sums[i] = Rgb(0.0f);
-  if (!std::any_of(active, active + 16, [](bool a) { return a; })) return;
-  Ray shadow[16];
-  bool trace[16];
-  Rgb contribution[16];
-  Vec3 target[16];
+  for (int i = 0; i < kPacketWidth; ++i) sums[i] = Rgb(0.0f);
+  if (!std::any_of(active, active + kPacketWidth, [](bool a) { return a; })) return;
+  Ray shadow[kPacketWidth];
+  bool trace[kPacketWidth];
+  Rgb contribution[kPacketWidth];
+  Vec3 target[kPacketWidth];
   bool towardsPoint = true;
-  auto clear = [&] { std::fill(trace, trace + 16, false); };
+  auto clear = [&] { std::fill(trace, trace + kPacketWidth, false); };
   auto set = [&](int i, const Vec3& wi, const Vec3& to, bool point, const Rgb& c) {
     if (maxComponent(c) <= 0.0f) return;
     const Vec3 origin = offsetRayOrigin(points[i].p, points[i].pError, points[i].ng, wi);
@@ -326,10 +328,10 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
     int count = 0;
     for (bool t : trace) count += t ? 1 : 0;
     if (count == 0) return;
-    bool blocked[16];
+    bool blocked[kPacketWidth];
     context.embree->occluded16(shadow, trace, blocked);
     rays.shadow += std::uint64_t(count);
-    for (int i = 0; i < 16; ++i) {
+    for (int i = 0; i < kPacketWidth; ++i) {
       if (!trace[i]) continue;
       if (!blocked[i]) sums[i] += contribution[i];
       else if (anyTransmissive_)
@@ -339,7 +341,7 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
   const Lights& lights = context.scene->lights;
   for (const PointLight& light : lights.points) {
     clear();
-    for (int i = 0; i < 16; ++i) {
+    for (int i = 0; i < kPacketWidth; ++i) {
       if (!active[i]) continue;
       const Vec3 toLight = light.position - points[i].p;
       const float d2 = glm::dot(toLight, toLight);
@@ -350,7 +352,7 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
   }
   for (const SpotLight& light : lights.spots) {
     clear();
-    for (int i = 0; i < 16; ++i) {
+    for (int i = 0; i < kPacketWidth; ++i) {
       if (!active[i]) continue;
       const Vec3 toLight = light.position - points[i].p;
       const float d2 = glm::dot(toLight, toLight);
@@ -362,7 +364,7 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
   }
   for (const DirectionalLight& light : lights.directionals) {
     clear();
-    for (int i = 0; i < 16; ++i)
+    for (int i = 0; i < kPacketWidth; ++i)
       if (active[i]) set(i, -light.direction, Vec3(0.0f), false, reflected(points[i], -light.direction) * light.irradiance);
     resolve();
   }
@@ -372,7 +374,7 @@ void WhittedIntegrator::localLight16(const RenderContext& context, const Shading
   const float perSample = 1.0f / float(samples);
   for (int k = 0; k < samples; ++k) {
     clear();
-    for (int i = 0; i < 16; ++i) {
+    for (int i = 0; i < kPacketWidth; ++i) {
       if (!active[i]) continue;
       const float uSelect = rngs[i].nextFloat();
       const float ux = rngs[i].nextFloat();
