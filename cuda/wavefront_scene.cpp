@@ -27,8 +27,6 @@ Status checkSupported(const Scene& scene, const RenderSettings& settings) {
   // The limits raytrace's render() checks, with its messages.
   if (Status s = checkRenderSettings(scene, settings); !s) return s;
   if (Status s = checkFilterRadius(settings.filter, settings.filterRadius); !s) return s;
-  if (settings.fresnel != "exact" && settings.fresnel != "schlick")
-    return Error{"fresnel is \"" + settings.fresnel + "\"; it must be exact or schlick"};
   return {};
 }
 
@@ -127,7 +125,7 @@ Result<WavefrontScene> prepareWavefrontScene(const Scene& scene, const RenderSet
   v.minWeight = settings.minWeight;
   v.lightSamples = settings.lightSamples;
   v.ambient = whitted ? settings.ambient : 0.0f;
-  v.fresnel = settings.fresnel == "schlick" ? FresnelMode::Schlick : FresnelMode::Exact;
+  v.fresnel = settings.fresnel;
   v.anyTransmissive = whitted && std::any_of(scene.materials.begin(), scene.materials.end(),
                                              [](const Material& m) { return m.hasTransmission(); })
                           ? 1u

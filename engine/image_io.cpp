@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
-#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include "engine/atomic_file.h"
 #include "engine/color.h"
 #include "engine/image_codecs.h"
+#include "engine/setting_names.h"
 #include "engine/tonemap.h"
 
 namespace penumbra {
@@ -135,13 +135,14 @@ const ImageLayer* alphaLayer(const Image& image) {
 
 Result<Bytes> encodeDisplay(const fs::path& file, const FormatEntry& format, const Image& image,
                             const ImageMetadata& metadata, const DisplayOptions& display, std::size_t nonFinite) {
-  const std::optional<ToneMap> curve = parseToneMap(display.toneMap);
-  if (!curve) return Error{fmt::format("unknown tone map '{}'; use one of {}", display.toneMap, kToneMapNames)};
+  // Only a number cast to ToneMap has no name: a program that filled DisplayOptions itself.
+  if (settingName(display.toneMap).empty())
+    return Error{fmt::format("unknown tone map '{}'; use one of {}", int(display.toneMap), settingNameList<ToneMap>())};
   if (!std::isfinite(display.exposure)) {
     return Error{fmt::format("exposure {} is not a finite number of stops", display.exposure)};
   }
   if (nonFinite > 0) spdlog::warn("{}: {} pixels are NaN or infinite; written as 0", file.string(), nonFinite);
-  std::vector<unsigned char> pixels = encodeForDisplay(image, display.exposure, *curve);
+  std::vector<unsigned char> pixels = encodeForDisplay(image, display.exposure, display.toneMap);
   int channels = 3;
   if (const ImageLayer* alpha = alphaLayer(image); alpha && format.format == FileFormat::Png) {
     // Straight (not premultiplied) alpha, as PNG defines it.

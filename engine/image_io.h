@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/image.h"
+#include "engine/settings.h"
 #include "engine/status.h"
 
 namespace penumbra {
@@ -38,7 +39,7 @@ struct ImageMetadata {
 /// How linear radiance becomes display values; used by .png and .jpg only.
 struct DisplayOptions {
   float exposure = 0;              // stops: +1 doubles the radiance before tone mapping
-  std::string toneMap = "clamp";   // clamp | reinhard | aces (engine/tonemap.h)
+  ToneMap toneMap = ToneMap::Clamp;  // engine/tonemap.h
   bool exrFullFloat = false;       // .exr: 32-bit float channels instead of half (2x the size)
 };
 

@@ -16,7 +16,7 @@ bool isIdentifier(const std::string& key) {
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
 }
 
-std::string join(std::initializer_list<std::string_view> words) {
+std::string join(std::span<const std::string_view> words) {
   std::string out;
   for (std::string_view w : words) {
     if (!out.empty()) out += ", ";
@@ -83,7 +83,7 @@ ObjectReader::ObjectReader(const Node& node, std::string_view kindForMessages,
     const std::string suggestion = didYouMean(key, known);
     node.member(key).failAtKey(
         fmt::format("unknown key \"{}\" in {}", key, node.path()),
-        suggestion.empty() ? fmt::format("{} takes these keys: {}", kind_, join(keys)) : suggestion);
+        suggestion.empty() ? fmt::format("{} takes these keys: {}", kind_, join(std::span<const std::string_view>(keys.begin(), keys.size()))) : suggestion);
   }
 }
 
@@ -209,7 +209,7 @@ Vec3 readRgb(const Node& node) {
   return Vec3(readFloat(node.element(0)), readFloat(node.element(1)), readFloat(node.element(2)));
 }
 
-std::string readChoice(const Node& node, std::initializer_list<std::string_view> choices) {
+std::string readChoice(const Node& node, std::span<const std::string_view> choices) {
   const std::string value = readString(node);
   if (std::find(choices.begin(), choices.end(), value) != choices.end()) return value;
   const std::string suggestion = didYouMean(value, std::vector<std::string>(choices.begin(), choices.end()));

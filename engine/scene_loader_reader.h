@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,7 +78,10 @@ Vec3 readVec3(const Node& node);
 /// A colour: [r, g, b], or one number for grey.
 Vec3 readRgb(const Node& node);
 /// One of `choices`, or an error listing them with the nearest one.
-std::string readChoice(const Node& node, std::initializer_list<std::string_view> choices);
+std::string readChoice(const Node& node, std::span<const std::string_view> choices);
+inline std::string readChoice(const Node& node, std::initializer_list<std::string_view> choices) {
+  return readChoice(node, std::span<const std::string_view>(choices.begin(), choices.size()));
+}
 /// An array of at least `minimum` entries.
 std::size_t requireArray(const Node& node, std::size_t minimum, const std::string& whatEntries);
 

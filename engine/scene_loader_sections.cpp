@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/scene_loader_parts.h"
+#include "engine/setting_names.h"
 #include "engine/settings_limits.h"
 
 namespace penumbra::scene_detail {
@@ -24,6 +25,13 @@ double readSetting(const Node& node, const RealLimit& limit) {
   if (const std::string why = outOfRange(limit, v); !why.empty())
     node.fail(fmt::format("{} is out of range", number(v)), why);
   return v;
+}
+
+/// One of an enumerated setting's names (engine/setting_names.h), as its value.
+template <class Enum>
+Enum readSettingChoice(const Node& node) {
+  static constexpr auto kNames = settingNames<Enum>();
+  return *parseSetting<Enum>(readChoice(node, kNames));
 }
 
 // Angle between two non-zero directions below which they count as parallel.
@@ -131,9 +139,9 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
     if (const auto radius = fr.get("radius")) s.filterRadius = float(readSetting(*radius, kFilterRadius));
   }
   if (const auto n = r.get("exposure")) s.exposure = float(readSetting(*n, kExposure));
-  if (const auto n = r.get("tone_map")) s.toneMap = readChoice(*n, {"clamp", "reinhard", "aces"});
+  if (const auto n = r.get("tone_map")) s.toneMap = readSettingChoice<ToneMap>(*n);
   if (const auto n = r.get("ambient")) s.ambient = float(readSetting(*n, kAmbient));
-  if (const auto n = r.get("fresnel")) s.fresnel = readChoice(*n, {"exact", "schlick"});
+  if (const auto n = r.get("fresnel")) s.fresnel = readSettingChoice<FresnelMode>(*n);
   if (const auto n = r.get("adaptive")) s.adaptiveThreshold = float(readSetting(*n, kAdaptive));
 }
 

@@ -1,12 +1,18 @@
 #pragma once
 // The `render` and `radiosity` sections of a scene file. Command-line flags
-// override them; the defaults here are the documented defaults.
+// override them; the defaults here are the documented defaults. The names of
+// the enumerations' values, as files and flags spell them, are
+// engine/setting_names.h's.
 #include <cstdint>
 #include <string>
 
 namespace penumbra {
 
 enum class FilterKind { Box, Tent, Gaussian, Mitchell };
+/// The curves of engine/tonemap.h.
+enum class ToneMap { Clamp, Reinhard, Aces };
+/// The dielectric reflectance of raytrace/dielectric.h; one byte, as the GPU's scene view stores it.
+enum class FresnelMode : unsigned char { Exact, Schlick };
 
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
@@ -18,9 +24,9 @@ struct RenderSettings {
   FilterKind filter = FilterKind::Gaussian;
   float filterRadius = 1.5f;  // pixels
   float exposure = 0.0f;      // stops, applied when writing display-referred images
-  std::string toneMap = "clamp";  // clamp | reinhard | aces, for .png/.jpg
+  ToneMap toneMap = ToneMap::Clamp;  // for .png/.jpg
   float ambient = 0.0f;           // whitted: constant ambient radiance times the diffuse reflectance
-  std::string fresnel = "exact";  // whitted: exact | schlick
+  FresnelMode fresnel = FresnelMode::Exact;  // whitted
   float adaptiveThreshold = 0.0f;  // whitted: contrast above which a pixel gets more samples; 0 = off
 };
 

@@ -2,24 +2,10 @@
 // Curves from scene-referred linear radiance to display-referred values in
 // [0, 1], applied after exposure and before sRGB encoding when writing .png
 // and .jpg. Linear formats (.exr, .hdr, .pfm) are written untouched.
-#include <optional>
-#include <string_view>
-
 #include "engine/math.h"
+#include "engine/settings.h"
 
 namespace penumbra {
-
-enum class ToneMap { Clamp, Reinhard, Aces };
-
-/// The names the scene files and --tone-map accept, for error messages.
-inline constexpr std::string_view kToneMapNames = "clamp, reinhard, aces";
-
-inline std::optional<ToneMap> parseToneMap(std::string_view name) {
-  if (name == "clamp") return ToneMap::Clamp;
-  if (name == "reinhard") return ToneMap::Reinhard;
-  if (name == "aces") return ToneMap::Aces;
-  return std::nullopt;
-}
 
 /// Exposure in photographic stops: +1 doubles the radiance.
 PN_HOST_DEVICE inline Rgb applyExposure(const Rgb& c, float stops) { return c * std::exp2(stops); }

@@ -10,6 +10,7 @@
 // the standard library's heap, so that CUDA kernels can include it.
 #include "engine/hostdevice.h"
 #include "engine/math.h"
+#include "engine/settings.h"
 
 namespace penumbra {
 
@@ -69,8 +70,6 @@ PN_HOST_DEVICE inline float fresnelSchlick(float cosI, float etaI, float etaT) {
   const float m = 1.0f - c;
   return r0 + (1.0f - r0) * m * m * m * m * m;
 }
-
-enum class FresnelMode : unsigned char { Exact, Schlick };
 
 PN_HOST_DEVICE inline float fresnelReflectance(FresnelMode mode, float cosI, float etaI, float etaT) {
   return mode == FresnelMode::Schlick ? fresnelSchlick(cosI, etaI, etaT) : fresnelDielectric(cosI, etaI, etaT);

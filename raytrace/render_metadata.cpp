@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/setting_names.h"
 #include "raytrace/filter_table.h"
 #include "raytrace/render_checks.h"
 
@@ -33,14 +34,14 @@ ImageMetadata renderMetadata(const Scene& scene, const RenderOptions& options, c
   add("penumbra:fov_y_degrees", fmt::format("{:g}", scene.camera.fovY * 180.0f / kPi));
   add("penumbra:resolution", fmt::format("{}x{}", scene.camera.width, scene.camera.height));
   if (s.integrator == "whitted" || s.integrator == "hybrid") {
-    add("penumbra:fresnel", s.fresnel);
+    add("penumbra:fresnel", std::string(settingName(s.fresnel)));
     add("penumbra:ambient", fmt::format("{:g}", s.ambient));
     add("penumbra:adaptive", fmt::format("{:g}", s.adaptiveThreshold));
   }
   if (options.crop)
     add("penumbra:crop", fmt::format("{},{},{},{}", options.crop->x0, options.crop->y0, options.crop->x1, options.crop->y1));
   add("penumbra:exposure", fmt::format("{:g}", s.exposure));
-  add("penumbra:tone_map", s.toneMap);
+  add("penumbra:tone_map", std::string(settingName(s.toneMap)));
   if (output.partial()) {
     add("penumbra:partial", output.completion == Completion::Cancelled ? "interrupted" : "time limit");
     add("penumbra:samples_done",

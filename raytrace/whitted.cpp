@@ -111,13 +111,9 @@ class WhittedIntegrator final : public Integrator {
                 RayCounters& rays) const;
 
   bool anyTransmissive_ = false;
-  FresnelMode fresnel_ = FresnelMode::Exact;
 };
 
 Status WhittedIntegrator::prepare(const RenderContext& context, Stats& /*stats*/) {
-  if (context.settings.fresnel == "exact") fresnel_ = FresnelMode::Exact;
-  else if (context.settings.fresnel == "schlick") fresnel_ = FresnelMode::Schlick;
-  else return Error{"fresnel is \"" + context.settings.fresnel + "\"; it must be exact or schlick"};
   anyTransmissive_ = std::any_of(context.scene->materials.begin(), context.scene->materials.end(),
                                  [](const Material& m) { return m.hasTransmission(); });
   return {};
@@ -295,7 +291,7 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
       }
       stack[size++].node = TreeNode{ray, w, depth, media};
     };
-    spawnWhittedChildren(treeSurface(h), m, n.ray.direction, weight, n.media, fresnel_,
+    spawnWhittedChildren(treeSurface(h), m, n.ray.direction, weight, n.media, settings.fresnel,
                          [&](bool /*refracted*/, const Ray& ray, const Rgb& w, const MediaStack& media) {
                            push(ray, w, n.depth + 1, media);
                          });
@@ -392,7 +388,7 @@ Rgb WhittedIntegrator::crossings(const RenderContext& context, Vec3 origin, cons
                                  RayCounters& rays) const {
   if (!anyTransmissive_) return Rgb(0.0f);
   const EmbreeScene& embree = *context.embree;
-  return transparentShadow(origin, target, towardsPoint, context.scene->materials.data(), fresnel_,
+  return transparentShadow(origin, target, towardsPoint, context.scene->materials.data(), context.settings.fresnel,
                            [&](const Ray& ray, TreeSurface& surface) {
                              RayHit hit;
                              ++rays.shadow;

@@ -216,10 +216,10 @@ TEST_F(ImageIo, PngAppliesExposureThenToneMap) {
   exposed.exposure = 1.0f;  // 0.25 -> 0.5 -> 188
   ASSERT_TRUE(writeImage(path("e.png"), uniform(1, 1, Rgb(0.25f)), {}, exposed).ok());
   DisplayOptions reinhard;
-  reinhard.toneMap = "reinhard";  // 1 / (1 + 1) = 0.5 -> 188
+  reinhard.toneMap = ToneMap::Reinhard;  // 1 / (1 + 1) = 0.5 -> 188
   ASSERT_TRUE(writeImage(path("r.png"), uniform(1, 1, Rgb(1.0f)), {}, reinhard).ok());
   DisplayOptions aces;
-  aces.toneMap = "aces";  // 2.54 / 3.16 = 0.80380 -> sRGB 0.90823 -> 231.60 -> 232
+  aces.toneMap = ToneMap::Aces;  // 2.54 / 3.16 = 0.80380 -> sRGB 0.90823 -> 231.60 -> 232
   ASSERT_TRUE(writeImage(path("a.png"), uniform(1, 1, Rgb(1.0f)), {}, aces).ok());
   int channels = 0;
   EXPECT_EQ(rawBytes(path("e.png"), channels)[0], 188);
@@ -238,10 +238,10 @@ TEST_F(ImageIo, JpegIsWrittenAndDecodedToLinear) {
 
 TEST_F(ImageIo, UnknownToneMapIsAnErrorNamingTheChoices) {
   DisplayOptions options;
-  options.toneMap = "filmic";
+  options.toneMap = static_cast<ToneMap>(7);  // no such curve: a number cast by a program that fills the struct
   const Status s = writeImage(path("a.png"), uniform(1, 1, Rgb(0.5f)), {}, options);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("filmic"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("'7'"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("clamp, reinhard, aces"), std::string::npos) << s.message();
   EXPECT_TRUE(filesInDir().empty());
 }

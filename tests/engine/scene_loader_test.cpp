@@ -116,7 +116,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
   EXPECT_EQ(s.render.filter, FilterKind::Mitchell);
   EXPECT_FLOAT_EQ(s.render.filterRadius, 2.0f);
   EXPECT_FLOAT_EQ(s.render.exposure, -1.5f);
-  EXPECT_EQ(s.render.toneMap, "aces");
+  EXPECT_EQ(s.render.toneMap, ToneMap::Aces);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementArea, 100.0);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementEdge, 5.0);
   EXPECT_DOUBLE_EQ(s.radiosity.tessellationTolerance, 0.25);

@@ -2,15 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/setting_names.h"
+
 namespace penumbra {
 namespace {
 
 TEST(ToneMap, ParsesTheDocumentedNames) {
-  EXPECT_EQ(parseToneMap("clamp"), ToneMap::Clamp);
-  EXPECT_EQ(parseToneMap("reinhard"), ToneMap::Reinhard);
-  EXPECT_EQ(parseToneMap("aces"), ToneMap::Aces);
-  EXPECT_FALSE(parseToneMap("ACES").has_value());
-  EXPECT_FALSE(parseToneMap("").has_value());
+  EXPECT_EQ(parseSetting<ToneMap>("clamp"), ToneMap::Clamp);
+  EXPECT_EQ(parseSetting<ToneMap>("reinhard"), ToneMap::Reinhard);
+  EXPECT_EQ(parseSetting<ToneMap>("aces"), ToneMap::Aces);
+  EXPECT_FALSE(parseSetting<ToneMap>("ACES").has_value());
+  EXPECT_FALSE(parseSetting<ToneMap>("").has_value());
 }
 
 TEST(ToneMap, ClampKeepsTheUnitRange) {

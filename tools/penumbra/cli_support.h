@@ -10,6 +10,7 @@
 #include "engine/diagnostics.h"
 #include "engine/scene.h"
 #include "engine/scene_loader.h"
+#include "engine/setting_names.h"
 #include "engine/settings_limits.h"
 #include "engine/status.h"
 
@@ -24,6 +25,18 @@ inline constexpr int kExitInterrupted = 130;  // Ctrl-C or SIGTERM; what was don
 /// Refuses a flag's value outside its entry of engine/settings_limits.h, with the entry's words.
 CLI::Validator within(const IntLimit& limit);
 CLI::Validator within(const RealLimit& limit);
+
+/// Refuses a name outside an enumerated setting's table (engine/setting_names.h).
+template <class Enum>
+CLI::Validator oneOf() {
+  const auto names = settingNames<Enum>();
+  return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
+}
+/// The value of a flag that oneOf<Enum>() checked.
+template <class Enum>
+Enum parseChecked(const std::string& name) {
+  return *parseSetting<Enum>(name);
+}
 
 /// The scene file and the flags that change it before it is read.
 struct SceneArgs {

@@ -61,9 +61,9 @@ void applyOverrides(const RenderArgs& a, RenderSettings& s) {
   if (a.seed) s.seed = std::uint64_t(*a.seed);
   if (a.minWeight) s.minWeight = *a.minWeight;
   if (a.exposure) s.exposure = *a.exposure;
-  if (a.toneMap) s.toneMap = *a.toneMap;
+  if (a.toneMap) s.toneMap = parseChecked<ToneMap>(*a.toneMap);
   if (a.adaptive) s.adaptiveThreshold = *a.adaptive;
-  if (a.fresnel) s.fresnel = *a.fresnel;
+  if (a.fresnel) s.fresnel = parseChecked<FresnelMode>(*a.fresnel);
   if (a.ambient) s.ambient = *a.ambient;
   if (a.lightSamples) s.lightSamples = *a.lightSamples;
 }
@@ -208,8 +208,9 @@ Runner addRenderCommand(CLI::App& app) {
                   note("whitted: pixels whose samples' contrast exceeds THRESHOLD get up to 4x the samples; 0 = off",
                        defaults.adaptiveThreshold))
       ->check(within(limits::kAdaptive));
-  cmd->add_option("--fresnel", args->fresnel, note("whitted: exact or schlick Fresnel weights", defaults.fresnel))
-      ->check(CLI::IsMember({"exact", "schlick"}));
+  cmd->add_option("--fresnel", args->fresnel,
+                  note("whitted: " + settingNameList<FresnelMode>(" or ") + " Fresnel weights", settingName(defaults.fresnel)))
+      ->check(oneOf<FresnelMode>());
   cmd->add_option("--ambient", args->ambient,
                   note("whitted: ambient radiance times the diffuse reflectance", defaults.ambient))
       ->check(within(limits::kAmbient));
@@ -239,8 +240,8 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file (.json)");
   cmd->add_option("--exposure", args->exposure, note("Exposure in stops for .png/.jpg", defaults.exposure))
       ->check(within(limits::kExposure));
-  cmd->add_option("--tonemap", args->toneMap, note("Tone mapping for .png/.jpg", defaults.toneMap))
-      ->check(CLI::IsMember({"clamp", "reinhard", "aces"}));
+  cmd->add_option("--tonemap", args->toneMap, note("Tone mapping for .png/.jpg", settingName(defaults.toneMap)))
+      ->check(oneOf<ToneMap>());
   cmd->add_flag("--exr-float", args->exrFloat, "Write 32-bit float EXR instead of half");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary line");
   return [args](bool verbose) { return runRender(*args, verbose); };
