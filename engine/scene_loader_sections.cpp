@@ -154,10 +154,10 @@ void readRadiositySettings(const Node& node, RadiositySettings& s) {
   if (const auto n = r.get("max_element_area")) s.maxElementArea = readSetting(*n, kMaxElementArea);
   if (const auto n = r.get("max_element_edge")) s.maxElementEdge = readSetting(*n, kMaxElementEdge);
   if (const auto n = r.get("tessellation_tolerance")) s.tessellationTolerance = readSetting(*n, kTessellationTolerance);
-  if (const auto n = r.get("form_factors")) s.formFactors = readChoice(*n, {"hemicube", "raycast", "analytic"});
+  if (const auto n = r.get("form_factors")) s.formFactors = readSettingChoice<FormFactorKind>(*n);
   if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readSetting(*n, kHemicubeResolution));
   if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readSetting(*n, kRaycastSamples));
-  if (const auto n = r.get("solver")) s.solver = readChoice(*n, {"jacobi", "gauss-seidel", "southwell"});
+  if (const auto n = r.get("solver")) s.solver = readSettingChoice<SolverKind>(*n);
   if (const auto n = r.get("tolerance")) s.tolerance = readSetting(*n, kTolerance);
   if (const auto n = r.get("max_iterations")) s.maxIterations = int(readSetting(*n, kMaxIterations));
   if (const auto n = r.get("adaptive_threshold")) s.adaptiveThreshold = readSetting(*n, kAdaptiveThreshold);

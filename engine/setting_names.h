@@ -37,6 +37,20 @@ struct SettingNames<FresnelMode> {
       {{FresnelMode::Exact, "exact"}, {FresnelMode::Schlick, "schlick"}}};
 };
 
+template <>
+struct SettingNames<FormFactorKind> {
+  static constexpr std::array<SettingName<FormFactorKind>, 3> table{{{FormFactorKind::Hemicube, "hemicube"},
+                                                                     {FormFactorKind::Raycast, "raycast"},
+                                                                     {FormFactorKind::Analytic, "analytic"}}};
+};
+
+template <>
+struct SettingNames<SolverKind> {
+  static constexpr std::array<SettingName<SolverKind>, 3> table{{{SolverKind::Jacobi, "jacobi"},
+                                                                 {SolverKind::GaussSeidel, "gauss-seidel"},
+                                                                 {SolverKind::Southwell, "southwell"}}};
+};
+
 /// The value's name; empty for a value outside its table (a cast from a number).
 template <class Enum>
 constexpr std::string_view settingName(Enum value) {

@@ -13,6 +13,10 @@ enum class FilterKind { Box, Tent, Gaussian, Mitchell };
 enum class ToneMap { Clamp, Reinhard, Aces };
 /// The dielectric reflectance of raytrace/dielectric.h; one byte, as the GPU's scene view stores it.
 enum class FresnelMode : unsigned char { Exact, Schlick };
+/// The form-factor methods of radiosity/form_factors.h.
+enum class FormFactorKind { Hemicube, Raycast, Analytic };
+/// The linear solvers of radiosity/solver.h.
+enum class SolverKind { Jacobi, GaussSeidel, Southwell };
 
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
@@ -34,10 +38,10 @@ struct RadiositySettings {
   double maxElementArea = 0.0;   // scene units^2; 0 means "no subdivision by area"
   double maxElementEdge = 0.0;   // scene units; 0 means "no subdivision by edge length"
   double tessellationTolerance = 0.0;  // scene units, facets of curved solids; 0: relative (radiosity/mesher_solids.h)
-  std::string formFactors = "hemicube";  // hemicube | raycast | analytic
+  FormFactorKind formFactors = FormFactorKind::Hemicube;
   int hemicubeResolution = 256;  // pixels along the top face's edge
   int raycastSamples = 16;       // sample pairs per element pair
-  std::string solver = "jacobi";  // jacobi | gauss-seidel | southwell
+  SolverKind solver = SolverKind::Jacobi;
   double tolerance = 1e-4;       // relative residual at which to stop
   int maxIterations = 1000;
   // Adaptive subdivision (radiosity/adaptive.h): after a solve, elements whose

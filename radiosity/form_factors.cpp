@@ -4,25 +4,27 @@
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/setting_names.h"
+
 namespace penumbra {
 
-std::vector<std::string> formFactorMethodNames() { return {"hemicube", "raycast", "analytic"}; }
-
-Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(const std::string& name, const RadiosityMesh& mesh,
+Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(FormFactorKind kind, const RadiosityMesh& mesh,
                                                                const FormFactorOptions& options) {
-  if (name == "analytic") return makeAnalyticFormFactors(mesh, options);
-  if (name == "hemicube") {
-    if (options.hemicubeResolution < 2 || options.hemicubeResolution % 2 != 0)
-      return Error{"hemicube resolution " + std::to_string(options.hemicubeResolution) +
-                   " is not usable; give an even number of pixels of at least 2 (256 is the default)"};
-    return makeHemicubeFormFactors(mesh, options);
+  switch (kind) {
+    case FormFactorKind::Analytic: return makeAnalyticFormFactors(mesh, options);
+    case FormFactorKind::Hemicube:
+      if (options.hemicubeResolution < 2 || options.hemicubeResolution % 2 != 0)
+        return Error{"hemicube resolution " + std::to_string(options.hemicubeResolution) +
+                     " is not usable; give an even number of pixels of at least 2 (256 is the default)"};
+      return makeHemicubeFormFactors(mesh, options);
+    case FormFactorKind::Raycast:
+      if (options.raycastSamples < 1)
+        return Error{"raycast samples must be at least 1, not " + std::to_string(options.raycastSamples)};
+      return makeRaycastFormFactors(mesh, options);
   }
-  if (name == "raycast") {
-    if (options.raycastSamples < 1)
-      return Error{"raycast samples must be at least 1, not " + std::to_string(options.raycastSamples)};
-    return makeRaycastFormFactors(mesh, options);
-  }
-  return Error{"unknown form-factor method '" + name + "'; use hemicube, raycast or analytic"};
+  // Only a number cast to FormFactorKind gets here.
+  return Error{"unknown form-factor method " + std::to_string(int(kind)) + "; use " +
+               settingNameList<FormFactorKind>(" or ")};
 }
 
 FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,

@@ -85,10 +85,9 @@ class FormFactorMethod {
   virtual void computeRow(std::size_t i, std::span<float> row, FormFactorCounters& counters) const = 0;
 };
 
-std::vector<std::string> formFactorMethodNames();
-/// The method called `name` over `mesh` (which must outlive it); an unknown
-/// name gives an Error listing the known ones.
-Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(const std::string& name, const RadiosityMesh& mesh,
+/// The method `kind` over `mesh` (which must outlive it); options it can not
+/// work with (an odd hemicube resolution, no raycast samples) give an Error.
+Result<std::unique_ptr<FormFactorMethod>> makeFormFactorMethod(FormFactorKind kind, const RadiosityMesh& mesh,
                                                                const FormFactorOptions& options);
 
 std::unique_ptr<FormFactorMethod> makeAnalyticFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);

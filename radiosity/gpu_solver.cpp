@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cuda/device.h"
+#include "engine/setting_names.h"
 #include "radiosity/solver_common.h"
 
 namespace penumbra {
@@ -18,9 +19,10 @@ std::optional<cuda::MatrixPrecision> parseMatrixPrecision(const std::string& nam
   return std::nullopt;
 }
 
-Status checkGpuSolve(const std::string& solver, const GpuOptions& gpu) {
-  if (solver != "jacobi")
-    return Error{"--device cuda solves with jacobi only (got --solver " + solver + "); use --solver jacobi or --device cpu"};
+Status checkGpuSolve(SolverKind solver, const GpuOptions& gpu) {
+  if (solver != SolverKind::Jacobi)
+    return Error{"--device cuda solves with jacobi only (got --solver " + std::string(settingName(solver)) +
+                 "); use --solver jacobi or --device cpu"};
   if (gpu.residualEvery < 1)
     return Error{fmt::format("the residual interval {} must be at least 1", gpu.residualEvery)};
   Result<std::vector<int>> devices = cuda::selectDevices(gpu.gpus, gpu.forceVirtualGpus);

@@ -24,7 +24,7 @@ Result<Solution> solveJacobiOnGpu(const RadiositySystem& system, const FormFacto
 
 /// Whether a solve with `solver` can run on the GPU(s) `gpu` asks for: the
 /// solver must be jacobi and the devices there; one Error saying which is not.
-Status checkGpuSolve(const std::string& solver, const GpuOptions& gpu);
+Status checkGpuSolve(SolverKind solver, const GpuOptions& gpu);
 
 /// "float", "half" or "bf16" to the precision; nullopt for anything else.
 std::optional<cuda::MatrixPrecision> parseMatrixPrecision(const std::string& name);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "engine/progress.h"
+#include "engine/setting_names.h"
 #include "engine/settings_limits.h"
 #include "engine/status_line.h"
 #include "radiosity/adaptive.h"
@@ -25,10 +26,10 @@ double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-Result<Solution> runSolver(const std::string& solver, const RadiositySystem& system, const FormFactorMatrix& f,
+Result<Solution> runSolver(SolverKind solver, const RadiositySystem& system, const FormFactorMatrix& f,
                            const SolveOptions& options) {
-  if (solver == "jacobi") return solveJacobi(system, f, options);
-  if (solver == "gauss-seidel") return solveGaussSeidel(system, f, options);
+  if (solver == SolverKind::Jacobi) return solveJacobi(system, f, options);
+  if (solver == SolverKind::GaussSeidel) return solveGaussSeidel(system, f, options);
   DenseColumns columns(f);
   return solveSouthwell(system, columns, options);
 }
@@ -61,14 +62,12 @@ void recordCounters(Stats& stats, const FormFactorCounters& c, double seconds) {
 
 Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
   const RadiositySettings& settings = options.settings;
-  if (settings.solver != "jacobi" && settings.solver != "gauss-seidel" && settings.solver != "southwell")
-    return Error{"unknown solver '" + settings.solver + "'; use jacobi, gauss-seidel or southwell"};
   if (Status s = validateSettings(settings); !s) return s.error();
   if (options.device != "cpu" && options.device != "cuda")
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
     if (Status s = checkGpuSolve(settings.solver, options.gpu); !s) return s.error();
-  const bool gpuFormFactors = options.device == "cuda" && settings.formFactors == "raycast";
+  const bool gpuFormFactors = options.device == "cuda" && settings.formFactors == FormFactorKind::Raycast;
 
   if (settings.adaptiveThreshold > 0.0 && !options.mesh) return solveRadiosityAdaptive(scene, options, diagnostics);
 
@@ -87,13 +86,13 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   // known from n alone, and on a large mesh those take a minute.
   const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
   const Status fits = checkDenseFormFactorsFit(n, available);
-  if (!fits.ok() && (settings.solver != "southwell" || options.keepMatrix)) {
+  if (!fits.ok() && (settings.solver != SolverKind::Southwell || options.keepMatrix)) {
     const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
     return Error{fits.message() + why};
   }
 
   std::unique_ptr<EmbreeVisibility> visibility;
-  if ((settings.formFactors == "analytic" || settings.formFactors == "raycast") && !gpuFormFactors) {
+  if (settings.formFactors != FormFactorKind::Hemicube && !gpuFormFactors) {  // analytic and raycast trace visibility
     start = std::chrono::steady_clock::now();
     Result<std::unique_ptr<EmbreeVisibility>> built = EmbreeVisibility::build(scene);
     if (!built) return built.error();
@@ -103,7 +102,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   // Elements partly inside solids solve for their open part (radiosity/open_area.h); the hemicube's
   // centroid rows are point estimates that a buried share does not dilute.
   std::vector<double> open;
-  if (options.restrictToOpenArea && settings.formFactors != "hemicube") {
+  if (options.restrictToOpenArea && settings.formFactors != FormFactorKind::Hemicube) {
     start = std::chrono::steady_clock::now();
     std::unique_ptr<EmbreeVisibility> own;
     if (!visibility) {
@@ -133,7 +132,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   Result<std::unique_ptr<FormFactorMethod>> made = makeFormFactorMethod(settings.formFactors, result.mesh, ffOptions);
   if (!made) return made.error();
   std::unique_ptr<FormFactorMethod> method = std::move(made.value());
-  stats.set("form_factors.method", settings.formFactors);
+  stats.set("form_factors.method", std::string(settingName(settings.formFactors)));
 
   stats.set("form_factors.dense_bytes", FormFactorMatrix::bytesFor(n));
   SolveOptions solve;
@@ -151,7 +150,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     };
     return withStatus;
   };
-  stats.set("solver.name", settings.solver);
+  stats.set("solver.name", std::string(settingName(settings.solver)));
 
   Result<Solution> solved = Error{""};
   if (fits.ok()) {
@@ -181,7 +180,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     recordChecks(stats, checks);
     if (checks.negative + checks.notFinite > 0)
       return Error{fmt::format("the {} form factors hold {} negative and {} NaN or infinite entries; this is a bug",
-                               settings.formFactors, checks.negative, checks.notFinite)};
+                               settingName(settings.formFactors), checks.negative, checks.notFinite)};
     result.checks = checks;
     stats.set("solver.storage", std::string("dense"));
     start = std::chrono::steady_clock::now();
@@ -222,7 +221,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     stats.set("form_factors.not_finite", std::int64_t(checks.notFinite));
     if (checks.negative + checks.notFinite > 0)
       return Error{fmt::format("the {} form factors hold {} negative and {} NaN or infinite entries; this is a bug",
-                               settings.formFactors, checks.negative, checks.notFinite)};
+                               settingName(settings.formFactors), checks.negative, checks.notFinite)};
   }
   if (!solved) return solved.error();
   result.solution = std::move(solved.value());
@@ -236,7 +235,7 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
     // Jacobi makes iterations + 1 products; each reads F once.
     const double perIteration = stats.number("solver.seconds") / (s.iterations + 1);
     stats.set("solver.seconds_per_iteration", perIteration);
-    if (options.measureBandwidth && settings.solver == "jacobi" && result.checks && options.device == "cpu") {
+    if (options.measureBandwidth && settings.solver == SolverKind::Jacobi && result.checks && options.device == "cpu") {
       const double matrixBytes = FormFactorMatrix::bytesFor(n);
       const double bandwidth = measureReadBandwidth(std::size_t(std::max(matrixBytes, 256.0 * 1024 * 1024)));
       stats.set("memory.read_bytes_per_second", bandwidth);

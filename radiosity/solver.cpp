@@ -143,7 +143,6 @@ Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f) {
   return {};
 }
 
-std::vector<std::string> solverNames() { return {"jacobi", "gauss-seidel", "southwell"}; }
 
 double relativeResidual(const RadiositySystem& system, const FormFactorMatrix& f, std::span<const DVec3> b) {
   detail::ChannelVectors channels(b.size());

@@ -118,7 +118,6 @@ class OnDemandColumns final : public FormFactorColumns {
 /// closed scene does.
 Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f);
 
-std::vector<std::string> solverNames();
 Result<Solution> solveJacobi(const RadiositySystem& system, const FormFactorMatrix& f, const SolveOptions& options);
 Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFactorMatrix& f,
                                   const SolveOptions& options);

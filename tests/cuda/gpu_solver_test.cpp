@@ -33,7 +33,7 @@ TEST(GpuSolver, PrecisionNames) {
 }
 
 TEST(GpuSolver, OnlyJacobiRunsOnTheDevice) {
-  const Status s = checkGpuSolve("gauss-seidel", GpuOptions{});
+  const Status s = checkGpuSolve(SolverKind::GaussSeidel, GpuOptions{});
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("jacobi"), std::string::npos) << s.message();
 }
@@ -149,7 +149,7 @@ TEST(GpuSolver, PipelineOnTheDeviceReportsEveryKthIteration) {
   const Scene scene = cornellBox();
   options.settings = scene.radiosity;
   options.settings.maxElementArea = 10000;
-  options.settings.formFactors = "raycast";
+  options.settings.formFactors = FormFactorKind::Raycast;
   options.settings.tolerance = 1e-6;
   options.device = "cuda";
   options.gpu.residualEvery = 3;

@@ -120,10 +120,10 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementArea, 100.0);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementEdge, 5.0);
   EXPECT_DOUBLE_EQ(s.radiosity.tessellationTolerance, 0.25);
-  EXPECT_EQ(s.radiosity.formFactors, "raycast");
+  EXPECT_EQ(s.radiosity.formFactors, FormFactorKind::Raycast);
   EXPECT_EQ(s.radiosity.hemicubeResolution, 128);
   EXPECT_EQ(s.radiosity.raycastSamples, 32);
-  EXPECT_EQ(s.radiosity.solver, "southwell");
+  EXPECT_EQ(s.radiosity.solver, SolverKind::Southwell);
   EXPECT_DOUBLE_EQ(s.radiosity.tolerance, 1e-3);
   EXPECT_EQ(s.radiosity.maxIterations, 50);
 }

@@ -147,8 +147,8 @@ TEST(Adaptive, RefinedCornellBoxStillBalancesItsEnergy) {
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   RadiosityOptions o;
   o.settings.maxElementArea = 20000;
-  o.settings.formFactors = "analytic";
-  o.settings.solver = "gauss-seidel";
+  o.settings.formFactors = FormFactorKind::Analytic;
+  o.settings.solver = SolverKind::GaussSeidel;
   o.settings.tolerance = 1e-9;
   o.settings.maxIterations = 10000;
   o.settings.adaptiveThreshold = 0.3;

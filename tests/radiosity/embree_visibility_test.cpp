@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "engine/setting_names.h"
 #include "radiosity/embree_visibility.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/mesher.h"
@@ -34,7 +35,7 @@ TEST(EmbreeVisibility, BlockedAndClearSegments) {
 }
 
 TEST(EmbreeVisibility, FullyBlockedPairHasNoFormFactor) {
-  for (const char* method : {"analytic", "raycast"}) {
+  for (FormFactorKind method : {FormFactorKind::Analytic, FormFactorKind::Raycast}) {
     const Scene scene = facingSquares(0.75f);  // the blocker overhangs both squares
     Result<std::unique_ptr<EmbreeVisibility>> v = EmbreeVisibility::build(scene);
     ASSERT_TRUE(v.ok()) << v.error().message;
@@ -46,12 +47,12 @@ TEST(EmbreeVisibility, FullyBlockedPairHasNoFormFactor) {
     ASSERT_TRUE(m.ok());
     FormFactorCounters counters;
     const FormFactorMatrix f = computeFormFactorMatrix(*m.value(), mesh.size(), counters);
-    EXPECT_EQ(f(0, 1), 0.0f) << method;
-    EXPECT_EQ(f(1, 0), 0.0f) << method;
+    EXPECT_EQ(f(0, 1), 0.0f) << settingName(method);
+    EXPECT_EQ(f(1, 0), 0.0f) << settingName(method);
     // The blocker faces up: the top square sees its front, more of it than it
     // saw of the bottom square; the bottom square sees only its back.
-    EXPECT_GT(f(1, 2), test::parallelRectangles(1, 1, 1)) << method;
-    EXPECT_EQ(f(0, 2), 0.0f) << method;
+    EXPECT_GT(f(1, 2), test::parallelRectangles(1, 1, 1)) << settingName(method);
+    EXPECT_EQ(f(0, 2), 0.0f) << settingName(method);
     EXPECT_GT(counters.rays, 0u);
   }
 }
@@ -69,7 +70,7 @@ TEST(EmbreeVisibility, HalfBlockedPairIsWeighted) {
   const RadiosityMesh mesh = buildRadiosityMesh(blocked, limits, diagnostics);
   double result[2];
   int k = 0;
-  for (const char* method : {"analytic", "raycast"}) {
+  for (FormFactorKind method : {FormFactorKind::Analytic, FormFactorKind::Raycast}) {
     FormFactorOptions options;
     options.visibility = v.value().get();
     options.raycastSamples = 64;

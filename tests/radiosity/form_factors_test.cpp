@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/setting_names.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/mesher.h"
 #include "view_factors.h"
@@ -17,25 +18,25 @@ namespace penumbra {
 namespace {
 
 struct Setting {
-  std::string method;
+  FormFactorKind method;
   double elementEdge;  // max element edge length, in units of the patches' size
   FormFactorOptions options;
 };
 
 Setting analytic(double edge) {
-  Setting s{"analytic", edge, {}};
+  Setting s{FormFactorKind::Analytic, edge, {}};
   s.options.quadratureOrder = 3;
   return s;
 }
 
 Setting hemicube(double edge, int resolution) {
-  Setting s{"hemicube", edge, {}};
+  Setting s{FormFactorKind::Hemicube, edge, {}};
   s.options.hemicubeResolution = resolution;
   return s;
 }
 
 Setting raycast(double edge, int samples) {
-  Setting s{"raycast", edge, {}};
+  Setting s{FormFactorKind::Raycast, edge, {}};
   s.options.raycastSamples = samples;
   return s;
 }
@@ -76,8 +77,8 @@ void parallelRectangles(const Case& c) {
   for (int k = 0; k < 3; ++k) {
     const double exact = test::parallelRectangles(1, 1, separations[k]);
     const auto [f01, f10] = twoPatchFormFactors(floorSquare(1), ceilingSquare(1, separations[k]), c.setting);
-    expectRelative(f01, exact, c.tolerance[k], c.setting.method + " parallel c=" + std::to_string(separations[k]));
-    expectRelative(f10, exact, c.tolerance[k], c.setting.method + " parallel reverse");
+    expectRelative(f01, exact, c.tolerance[k], std::string(settingName(c.setting.method)) + " parallel c=" + std::to_string(separations[k]));
+    expectRelative(f10, exact, c.tolerance[k], std::string(settingName(c.setting.method)) + " parallel reverse");
   }
 }
 
@@ -86,9 +87,9 @@ void perpendicularRectangles(const Case& c) {
   for (int k = 0; k < 3; ++k) {
     const double exact = test::perpendicularRectangles(1, 1, heights[k]);
     const auto [f01, f10] = twoPatchFormFactors(floorSquare(1), wallRectangle(1, heights[k]), c.setting);
-    expectRelative(f01, exact, c.tolerance[k], c.setting.method + " perpendicular h=" + std::to_string(heights[k]));
+    expectRelative(f01, exact, c.tolerance[k], std::string(settingName(c.setting.method)) + " perpendicular h=" + std::to_string(heights[k]));
     // Reciprocity gives the other direction: A_2 F_21 = A_1 F_12.
-    expectRelative(f10, exact / heights[k], c.tolerance[k], c.setting.method + " perpendicular reverse");
+    expectRelative(f10, exact / heights[k], c.tolerance[k], std::string(settingName(c.setting.method)) + " perpendicular reverse");
   }
 }
 
@@ -96,10 +97,10 @@ void coaxialDisks(const Case& c) {
   const double distances[3] = {0.25, 1.0, 4.0};
   for (int k = 0; k < 3; ++k) {
     const double exact = test::coaxialDisks(1, 1, distances[k]);
-    const auto [f01, f10] = twoPatchFormFactors(test::diskPolygon(1, 0, c.setting.method == "hemicube" ? 24 : 48, true),
-                                                test::diskPolygon(1, distances[k], c.setting.method == "hemicube" ? 24 : 48, false), c.setting);
-    expectRelative(f01, exact, c.tolerance[k], c.setting.method + " disks h=" + std::to_string(distances[k]));
-    expectRelative(f10, exact, c.tolerance[k], c.setting.method + " disks reverse");
+    const auto [f01, f10] = twoPatchFormFactors(test::diskPolygon(1, 0, c.setting.method == FormFactorKind::Hemicube ? 24 : 48, true),
+                                                test::diskPolygon(1, distances[k], c.setting.method == FormFactorKind::Hemicube ? 24 : 48, false), c.setting);
+    expectRelative(f01, exact, c.tolerance[k], std::string(settingName(c.setting.method)) + " disks h=" + std::to_string(distances[k]));
+    expectRelative(f10, exact, c.tolerance[k], std::string(settingName(c.setting.method)) + " disks reverse");
   }
 }
 
@@ -149,7 +150,7 @@ TEST(FormFactorMatrix, RowsDoneCountsEveryRowOnce) {
   addPolygonPatch(mesh, floorSquare(1), 0, 0, limits);
   addPolygonPatch(mesh, ceilingSquare(1, 1), 0, 1, limits);
   ASSERT_EQ(mesh.size(), 128u);
-  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod("analytic", mesh, FormFactorOptions{});
+  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod(FormFactorKind::Analytic, mesh, FormFactorOptions{});
   ASSERT_TRUE(method.ok());
   std::atomic<std::size_t> rows{0}, calls{0};
   FormFactorCounters counted, plain;

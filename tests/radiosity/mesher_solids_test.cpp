@@ -144,9 +144,9 @@ TEST(MesherSolids, FurnaceInsideACsgCavity) {
   const Scene scene = boxWithCavity(0.8, Material{}, glow);
   RadiosityOptions o;
   o.settings.tessellationTolerance = 0.08;
-  o.settings.formFactors = "hemicube";
+  o.settings.formFactors = FormFactorKind::Hemicube;
   o.settings.hemicubeResolution = 128;
-  o.settings.solver = "jacobi";
+  o.settings.solver = SolverKind::Jacobi;
   o.settings.tolerance = 1e-8;
   o.settings.maxIterations = 1000;
   Diagnostics diagnostics;

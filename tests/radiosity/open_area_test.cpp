@@ -56,8 +56,8 @@ TEST(OpenArea, FurnaceWithABlockHasTheFurnaceRadiosityOnEveryElement) {
   const Scene scene = furnaceWithABlock();
   RadiosityOptions o;
   o.settings = scene.radiosity;
-  o.settings.formFactors = "analytic";
-  o.settings.solver = "gauss-seidel";
+  o.settings.formFactors = FormFactorKind::Analytic;
+  o.settings.solver = SolverKind::GaussSeidel;
   o.settings.tolerance = 1e-9;
   o.settings.maxIterations = 10000;
   Diagnostics diagnostics;

@@ -28,7 +28,7 @@ Scene cornellBoxWithWindow() {
   return scene;
 }
 
-RadiosityOptions coarse(const std::string& method, const std::string& solver) {
+RadiosityOptions coarse(FormFactorKind method, SolverKind solver) {
   RadiosityOptions o;
   o.settings.maxElementArea = 10000;
   o.settings.formFactors = method;
@@ -44,7 +44,7 @@ double sum(const DVec3& v) { return v.x + v.y + v.z; }
 TEST(Pipeline, CornellBoxEnergyBalance) {
   const Scene scene = cornellBox();
   Diagnostics diagnostics;
-  Result<RadiosityResult> r = solveRadiosity(scene, coarse("analytic", "gauss-seidel"), diagnostics);
+  Result<RadiosityResult> r = solveRadiosity(scene, coarse(FormFactorKind::Analytic, SolverKind::GaussSeidel), diagnostics);
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE(r->solution.converged);
   const EnergyBalance e = energyBalance(r->system, *r->formFactors, r->solution.radiosity);
@@ -69,7 +69,7 @@ struct EscapeThroughTheFront {
 
 EscapeThroughTheFront escapeThroughTheFront(bool restrictToOpenArea) {
   Diagnostics diagnostics;
-  RadiosityOptions options = coarse("analytic", "jacobi");
+  RadiosityOptions options = coarse(FormFactorKind::Analytic, SolverKind::Jacobi);
   options.restrictToOpenArea = restrictToOpenArea;
   Result<RadiosityResult> a = solveRadiosity(cornellBox(), options, diagnostics);
   Result<RadiosityResult> b = solveRadiosity(cornellBoxWithWindow(), options, diagnostics);
@@ -126,7 +126,7 @@ TEST(Pipeline, CornellBoxEscapeThroughTheFront) {
 TEST(Pipeline, CsvHeadersFollowTheContract) {
   const Scene scene = cornellBox();
   Diagnostics diagnostics;
-  RadiosityOptions o = coarse("hemicube", "southwell");
+  RadiosityOptions o = coarse(FormFactorKind::Hemicube, SolverKind::Southwell);
   o.settings.hemicubeResolution = 32;
   o.settings.tolerance = 1e-3;
   Result<RadiosityResult> r = solveRadiosity(scene, o, diagnostics);
@@ -164,7 +164,7 @@ TEST(Pipeline, CsvHeadersFollowTheContract) {
 TEST(Pipeline, DenseMatrixTooLargeIsRefusedOrSolvedOnDemand) {
   const Scene scene = cornellBox();
   Diagnostics diagnostics;
-  RadiosityOptions o = coarse("hemicube", "jacobi");
+  RadiosityOptions o = coarse(FormFactorKind::Hemicube, SolverKind::Jacobi);
   o.settings.hemicubeResolution = 32;
   o.settings.tolerance = 1e-3;
   o.keepMatrix = false;
@@ -172,7 +172,7 @@ TEST(Pipeline, DenseMatrixTooLargeIsRefusedOrSolvedOnDemand) {
   Result<RadiosityResult> refused = solveRadiosity(scene, o, diagnostics);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("southwell"), std::string::npos) << refused.error().message;
-  o.settings.solver = "southwell";
+  o.settings.solver = SolverKind::Southwell;
   Result<RadiosityResult> onDemand = solveRadiosity(scene, o, diagnostics);
   ASSERT_TRUE(onDemand.ok()) << onDemand.error().message;
   EXPECT_TRUE(onDemand->solution.converged);
@@ -193,7 +193,7 @@ TEST(Pipeline, ShowProgressKeepsTheCallersIterationReportsAndDrawsNothingOffATer
   const Scene scene = cornellBox();
   for (const bool onDemand : {false, true}) {
     Diagnostics diagnostics;
-    RadiosityOptions o = coarse("hemicube", onDemand ? "southwell" : "jacobi");
+    RadiosityOptions o = coarse(FormFactorKind::Hemicube, onDemand ? SolverKind::Southwell : SolverKind::Jacobi);
     o.settings.hemicubeResolution = 32;
     o.settings.tolerance = 1e-6;
     o.keepMatrix = false;

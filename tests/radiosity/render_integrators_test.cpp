@@ -99,8 +99,8 @@ SharedRadiosity solveCornell(double maxElementArea, bool keepMatrix) {
   const Scene scene = cornellBox(kResolution);
   RadiosityOptions o;
   o.settings.maxElementArea = maxElementArea;
-  o.settings.formFactors = "analytic";
-  o.settings.solver = "gauss-seidel";
+  o.settings.formFactors = FormFactorKind::Analytic;
+  o.settings.solver = SolverKind::GaussSeidel;
   o.settings.tolerance = 1e-7;
   o.settings.maxIterations = 10000;
   o.keepMatrix = keepMatrix;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/setting_names.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/solver.h"
 #include "test_meshes.h"
@@ -15,7 +16,7 @@
 namespace penumbra {
 namespace {
 
-FormFactorMatrix formFactors(const RadiosityMesh& mesh, const std::string& method, int resolution = 64) {
+FormFactorMatrix formFactors(const RadiosityMesh& mesh, FormFactorKind method, int resolution = 64) {
   FormFactorOptions options;
   options.hemicubeResolution = resolution;
   Result<std::unique_ptr<FormFactorMethod>> m = makeFormFactorMethod(method, mesh, options);
@@ -27,7 +28,7 @@ FormFactorMatrix formFactors(const RadiosityMesh& mesh, const std::string& metho
 /// The furnace's F: the hemicube's rows of a closed enclosure sum to 1 up to
 /// float rounding, which is what B = E / (1 - rho) needs at rho = 0.999.
 const FormFactorMatrix& furnaceFormFactors(const RadiosityMesh& mesh) {
-  static const FormFactorMatrix f = formFactors(mesh, "hemicube");
+  static const FormFactorMatrix f = formFactors(mesh, FormFactorKind::Hemicube);
   return f;
 }
 
@@ -178,7 +179,7 @@ TEST(Solver, CancellationReturnsTheIterateOfTheIterationReached) {
 /// A 1 x 1 emitter and a 1e-3 x 1e-3 receiver 0.5 above its centre, facing it:
 /// area ratio 1e6. The receiver sees the emitter with F = 4 F_corner(0.5, 0.5, 0.5).
 TEST(Solver, AreaRatioOneMillion) {
-  for (const char* method : {"analytic", "hemicube"}) {
+  for (FormFactorKind method : {FormFactorKind::Analytic, FormFactorKind::Hemicube}) {
     RadiosityMesh mesh;
     const double s = 1e-3;
     addPolygonPatch(mesh, {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}}, 0, 0, {});
@@ -190,14 +191,14 @@ TEST(Solver, AreaRatioOneMillion) {
     const FormFactorChecks checks = checkFormFactors(f, system.area);
     EXPECT_EQ(checks.negative + checks.notFinite, 0u);
     const double exact = 4 * test::pointToCornerRectangle(0.5, 0.5, 0.5);
-    EXPECT_NEAR(f(1, 0), exact, exact * (std::string(method) == "analytic" ? 1e-5 : 1e-2)) << method;
+    EXPECT_NEAR(f(1, 0), exact, exact * (method == FormFactorKind::Analytic ? 1e-5 : 1e-2)) << settingName(method);
     SolveOptions options;
     options.tolerance = 1e-10;
     Result<Solution> solved = solveJacobi(system, f, options);
     ASSERT_TRUE(solved.ok());
     // The emitter gets back at most rho * A_small / A_big of what it sends: 1 + O(1e-6).
-    EXPECT_NEAR(solved->radiosity[0].x, 1.0, 1e-6) << method;
-    EXPECT_NEAR(solved->radiosity[1].x, 0.5 * f(1, 0) * solved->radiosity[0].x, 1e-9) << method;
+    EXPECT_NEAR(solved->radiosity[0].x, 1.0, 1e-6) << settingName(method);
+    EXPECT_NEAR(solved->radiosity[1].x, 0.5 * f(1, 0) * solved->radiosity[0].x, 1e-9) << settingName(method);
   }
 }
 
@@ -206,7 +207,7 @@ TEST(Solver, AreaRatioOneMillion) {
 /// falls from 1 to 1/2 in a band of width ~c along the edges, which 3 x 3
 /// Gauss points do not resolve: it reaches 2e-4, the hemicube 1e-3.
 TEST(Solver, PatchesAlmostTouching) {
-  for (const char* method : {"analytic", "hemicube"}) {
+  for (FormFactorKind method : {FormFactorKind::Analytic, FormFactorKind::Hemicube}) {
     RadiosityMesh mesh;
     const double c = 1e-4;
     addPolygonPatch(mesh, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, 0, 0, {});
@@ -215,15 +216,15 @@ TEST(Solver, PatchesAlmostTouching) {
     system.emission[0] = DVec3(1.0);
     const FormFactorMatrix f = formFactors(mesh, method, 256);
     const double exact = test::parallelRectangles(1, 1, c);
-    EXPECT_NEAR(f(0, 1), exact, std::string(method) == "analytic" ? 3e-4 : 2e-3) << method;
+    EXPECT_NEAR(f(0, 1), exact, method == FormFactorKind::Analytic ? 3e-4 : 2e-3) << settingName(method);
     EXPECT_LE(f(0, 1), 1.0 + 1e-7);
     SolveOptions options;
     options.tolerance = 1e-10;
     Result<Solution> solved = solveGaussSeidel(system, f, options);
     ASSERT_TRUE(solved.ok());
     const double fd = f(0, 1), rho = 0.5;
-    EXPECT_NEAR(solved->radiosity[0].x, 1.0 / (1 - rho * rho * fd * fd), 1e-8) << method;
-    EXPECT_NEAR(solved->radiosity[1].x, rho * fd / (1 - rho * rho * fd * fd), 1e-8) << method;
+    EXPECT_NEAR(solved->radiosity[0].x, 1.0 / (1 - rho * rho * fd * fd), 1e-8) << settingName(method);
+    EXPECT_NEAR(solved->radiosity[1].x, rho * fd / (1 - rho * rho * fd * fd), 1e-8) << settingName(method);
   }
 }
 

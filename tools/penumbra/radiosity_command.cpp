@@ -52,8 +52,8 @@ struct RadiosityArgs {
 };
 
 void applyOverrides(const RadiosityArgs& a, RadiositySettings& s) {
-  if (a.formFactors) s.formFactors = *a.formFactors;
-  if (a.solver) s.solver = *a.solver;
+  if (a.formFactors) s.formFactors = parseChecked<FormFactorKind>(*a.formFactors);
+  if (a.solver) s.solver = parseChecked<SolverKind>(*a.solver);
   if (a.tolerance) s.tolerance = *a.tolerance;
   if (a.maxIterations) s.maxIterations = *a.maxIterations;
   if (a.maxElementArea) s.maxElementArea = *a.maxElementArea;
@@ -143,7 +143,8 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
                                               : " (not converged)";
   if (!a.quiet || r.solution.cancelled)
     fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
-               r.mesh.size(), options.settings.formFactors, options.settings.solver, r.solution.iterations,
+               r.mesh.size(), settingName(options.settings.formFactors), settingName(options.settings.solver),
+               r.solution.iterations,
                r.solution.residual, ending);
   if (a.device == "cuda")
     if (const Stats::Value* exchange = r.stats.find("gpu.exchange"))
@@ -164,10 +165,12 @@ Runner addRadiosityCommand(CLI::App& app) {
   const RadiositySettings d;
   const auto note = [](std::string text, const auto& value) { return fmt::format("{} [default: {}]", text, value); };
   using namespace limits;
-  cmd->add_option("--form-factors", args->formFactors, note("Form-factor method: hemicube, raycast or analytic", d.formFactors))
-      ->check(CLI::IsMember({"hemicube", "raycast", "analytic"}));
-  cmd->add_option("--solver", args->solver, note("Linear solver: jacobi, gauss-seidel or southwell", d.solver))
-      ->check(CLI::IsMember({"jacobi", "gauss-seidel", "southwell"}));
+  cmd->add_option("--form-factors", args->formFactors,
+                  note("Form-factor method: " + settingNameList<FormFactorKind>(" or "), settingName(d.formFactors)))
+      ->check(oneOf<FormFactorKind>());
+  cmd->add_option("--solver", args->solver,
+                  note("Linear solver: " + settingNameList<SolverKind>(" or "), settingName(d.solver)))
+      ->check(oneOf<SolverKind>());
   cmd->add_option("--device", args->device,
                   note("cpu or cuda (cuda: the Jacobi solve on the GPUs, and the raycast method's visibility rays)",
                        args->device))
