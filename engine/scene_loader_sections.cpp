@@ -129,13 +129,7 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
   if (const auto n = r.get("light_samples")) s.lightSamples = int(readSetting(*n, kLightSamples));
   if (const auto f = r.get("filter")) {
     const ObjectReader fr(*f, "filter", {"type", "radius"});
-    if (const auto t = fr.get("type")) {
-      const std::string type = readChoice(*t, {"box", "tent", "gaussian", "mitchell"});
-      s.filter = type == "box"    ? FilterKind::Box
-                 : type == "tent" ? FilterKind::Tent
-                 : type == "gaussian" ? FilterKind::Gaussian
-                                      : FilterKind::Mitchell;
-    }
+    if (const auto t = fr.get("type")) s.filter = readSettingChoice<FilterKind>(*t);
     if (const auto radius = fr.get("radius")) s.filterRadius = float(readSetting(*radius, kFilterRadius));
   }
   if (const auto n = r.get("exposure")) s.exposure = float(readSetting(*n, kExposure));

@@ -26,6 +26,14 @@ template <class Enum>
 struct SettingNames;
 
 template <>
+struct SettingNames<FilterKind> {
+  static constexpr std::array<SettingName<FilterKind>, 4> table{{{FilterKind::Box, "box"},
+                                                                 {FilterKind::Tent, "tent"},
+                                                                 {FilterKind::Gaussian, "gaussian"},
+                                                                 {FilterKind::Mitchell, "mitchell"}}};
+};
+
+template <>
 struct SettingNames<ToneMap> {
   static constexpr std::array<SettingName<ToneMap>, 3> table{
       {{ToneMap::Clamp, "clamp"}, {ToneMap::Reinhard, "reinhard"}, {ToneMap::Aces, "aces"}}};

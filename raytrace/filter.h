@@ -68,6 +68,4 @@ class Filter {
   float gaussianEdge_ = 0.0f;         // exp(-r^2 / (2 sigma^2)), the value the gaussian is shifted down by
 };
 
-// filterName (for messages and stats) is raytrace/filter_table.h's.
-
 }  // namespace penumbra

@@ -130,17 +130,6 @@ inline FilterTable tabulateFilter(FilterKind kind, float radius) {
   return table;
 }
 
-/// "box", "tent", "gaussian", "mitchell", for messages and stats.
-inline const char* filterName(FilterKind kind) {
-  switch (kind) {
-    case FilterKind::Box: return "box";
-    case FilterKind::Tent: return "tent";
-    case FilterKind::Gaussian: return "gaussian";
-    case FilterKind::Mitchell: return "mitchell";
-  }
-  return "unknown";
-}
-
 /// The view of a filter over `table` (empty for box and tent).
 inline FilterView filterView(FilterKind kind, float radius, const FilterTable& table) {
   return {kind, radius, table.binValues.empty() ? nullptr : table.binValues.data(),

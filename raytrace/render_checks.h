@@ -8,10 +8,10 @@
 #include <string>
 
 #include "engine/scene.h"
+#include "engine/setting_names.h"
 #include "engine/settings.h"
 #include "engine/settings_limits.h"
 #include "engine/status.h"
-#include "raytrace/filter_table.h"
 
 namespace penumbra {
 
@@ -37,7 +37,7 @@ inline Status checkRenderSettings(const Scene& scene, const RenderSettings& sett
 /// Radii that are not positive and finite.
 inline Status checkFilterRadius(FilterKind kind, float radius) {
   if (!(radius > 0.0f) || !std::isfinite(radius))
-    return Error{std::string("the ") + filterName(kind) + " filter's radius is " + std::to_string(radius) +
+    return Error{"the " + std::string(settingName(kind)) + " filter's radius is " + std::to_string(radius) +
                  "; it must be a positive number of pixels (1.5 is usual)"};
   return {};
 }

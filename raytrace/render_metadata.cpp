@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "engine/setting_names.h"
-#include "raytrace/filter_table.h"
 #include "raytrace/render_checks.h"
 
 namespace penumbra {
@@ -30,7 +29,7 @@ ImageMetadata renderMetadata(const Scene& scene, const RenderOptions& options, c
   add("penumbra:max_depth", std::to_string(s.maxDepth));
   add("penumbra:light_samples", std::to_string(s.lightSamples));
   add("penumbra:min_weight", fmt::format("{:g}", s.minWeight));
-  add("penumbra:filter", fmt::format("{} {:g}", filterName(s.filter), s.filterRadius));
+  add("penumbra:filter", fmt::format("{} {:g}", settingName(s.filter), s.filterRadius));
   add("penumbra:fov_y_degrees", fmt::format("{:g}", scene.camera.fovY * 180.0f / kPi));
   add("penumbra:resolution", fmt::format("{}x{}", scene.camera.width, scene.camera.height));
   if (s.integrator == "whitted" || s.integrator == "hybrid") {

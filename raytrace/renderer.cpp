@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/progress.h"
+#include "engine/setting_names.h"
 #include "raytrace/area_lights.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/film.h"
@@ -222,7 +223,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     }
     for (const TileState& tile : tileStates) rejected += tile.buffer.film.rejectedSamples();
     stats.set("render.integrator", std::string(integrator.name()));
-    stats.set("render.filter", std::string(filterName(settings.filter)));
+    stats.set("render.filter", std::string(settingName(settings.filter)));
     stats.set("render.seconds", renderSeconds);
     stats.set("render.spp", std::int64_t(context.samplesPerPixel));
     stats.set("render.passes", std::int64_t(passes.size()));

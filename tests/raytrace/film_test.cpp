@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/rng.h"
+#include "engine/setting_names.h"
 #include "engine/sampling.h"
 #include "raytrace/filter.h"
 
@@ -26,7 +27,7 @@ TEST(Film, ConstantRadianceStaysExactlyConstantForEveryFilter) {
             tile.addSample(x, y, radiance, filter.sample(stratifiedSample2D(s, spp, jitter)).weight);
           }
       for (int y = 0; y < 8; ++y)
-        for (int x = 0; x < 8; ++x) ASSERT_EQ(tile.pixel(x, y), radiance) << filterName(kind) << " spp " << spp;
+        for (int x = 0; x < 8; ++x) ASSERT_EQ(tile.pixel(x, y), radiance) << settingName(kind) << " spp " << spp;
     }
   }
 }

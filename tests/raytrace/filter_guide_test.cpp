@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/rng.h"
+#include "engine/setting_names.h"
 
 namespace penumbra::test {
 namespace {
@@ -29,8 +30,8 @@ FilterSample unguided(const Filter& filter, Vec2 u) {
 void expectSameSample(const Filter& filter, Vec2 u) {
   const FilterSample a = unguided(filter, u), b = filter.sample(u);
   ASSERT_TRUE(sameBits(a.offset.x, b.offset.x) && sameBits(a.offset.y, b.offset.y))
-      << filterName(filter.kind()) << " u (" << u.x << ", " << u.y << "): " << a.offset.x << " against " << b.offset.x;
-  ASSERT_TRUE(sameBits(a.weight, b.weight)) << filterName(filter.kind()) << " u (" << u.x << ", " << u.y << ")";
+      << settingName(filter.kind()) << " u (" << u.x << ", " << u.y << "): " << a.offset.x << " against " << b.offset.x;
+  ASSERT_TRUE(sameBits(a.weight, b.weight)) << settingName(filter.kind()) << " u (" << u.x << ", " << u.y << ")";
 }
 
 TEST(FilterGuide, SameSamplesAsThePlainSearch) {

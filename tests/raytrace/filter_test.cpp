@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "engine/rng.h"
+#include "engine/setting_names.h"
 
 namespace penumbra::test {
 namespace {
@@ -56,7 +57,7 @@ TEST(Filter, EvaluateMatchesTheTextbookFormulas) {
   for (const Case& c : kCases) {
     const Filter filter = Filter::make(c.kind, c.radius).value();
     for (float x : {-0.9f * c.radius, -0.3f * c.radius, 0.0f, 0.45f * c.radius, 0.7f * c.radius})
-      EXPECT_NEAR(filter.evaluate1D(x), c.f(x, c.radius), 1e-5f) << filterName(c.kind) << " at " << x;
+      EXPECT_NEAR(filter.evaluate1D(x), c.f(x, c.radius), 1e-5f) << settingName(c.kind) << " at " << x;
     EXPECT_EQ(filter.evaluate1D(1.01f * c.radius), 0.0f);
   }
 }
@@ -72,8 +73,8 @@ TEST(Filter, SamplesStayWithinTheRadius) {
       ASSERT_TRUE(std::isfinite(s.weight));
     }
     // The extremes of u land on the edges of the support.
-    EXPECT_NEAR(filter.sample(Vec2(0.0f)).offset.x, -c.radius, 0.02f * c.radius) << filterName(c.kind);
-    EXPECT_NEAR(filter.sample(Vec2(0x1.fffffep-1f)).offset.x, c.radius, 0.02f * c.radius) << filterName(c.kind);
+    EXPECT_NEAR(filter.sample(Vec2(0.0f)).offset.x, -c.radius, 0.02f * c.radius) << settingName(c.kind);
+    EXPECT_NEAR(filter.sample(Vec2(0x1.fffffep-1f)).offset.x, c.radius, 0.02f * c.radius) << settingName(c.kind);
   }
 }
 
@@ -99,10 +100,10 @@ TEST(Filter, WeightedSampleMomentsMatchTheFilter) {
     const double f0 = integrate(c, [](double) { return 1.0; });
     const double f2 = integrate(c, [](double x) { return x * x; });
     const double f4 = integrate(c, [](double x) { return x * x * x * x; });
-    EXPECT_NEAR(wx2 / w, f2 / f0, 2e-3 * c.radius * c.radius) << filterName(c.kind);
-    EXPECT_NEAR(wx4 / w, f4 / f0, 4e-3 * std::pow(c.radius, 4)) << filterName(c.kind);
+    EXPECT_NEAR(wx2 / w, f2 / f0, 2e-3 * c.radius * c.radius) << settingName(c.kind);
+    EXPECT_NEAR(wx4 / w, f4 / f0, 4e-3 * std::pow(c.radius, 4)) << settingName(c.kind);
     // The weights are f / pdf scaled to average one.
-    EXPECT_NEAR(w / n, 1.0, 2e-3) << filterName(c.kind);
+    EXPECT_NEAR(w / n, 1.0, 2e-3) << settingName(c.kind);
   }
   // Closed forms for the first two: r^2 / 3 and r^2 / 6.
   EXPECT_NEAR(integrate(kCases[0], [](double x) { return x * x; }) / integrate(kCases[0], [](double) { return 1.0; }),
