@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/json_source.h"
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra {
@@ -72,8 +73,7 @@ void warnAboutMaterialsAndLight(const Scene& scene, const scene_detail::Material
 Scene buildScene(const JsonSource& source, const std::filesystem::path& name, Diagnostics& diagnostics) {
   const Node root(source, source.root(), "");
   checkFormat(root);
-  const ObjectReader r(root, "the scene",
-                       {"$schema", "format", "camera", "render", "materials", "objects", "lights", "radiosity"});
+  const ObjectReader r(root, "the scene", scene_detail::keys::kScene);
   if (const auto schema = r.get("$schema")) scene_detail::readString(*schema);  // for editors; not read further
 
   Scene scene;

@@ -4,6 +4,7 @@
 
 #include "engine/diagnostics.h"
 #include "engine/mesh_solid.h"
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra::scene_detail {
@@ -25,9 +26,8 @@ class CsgReader {
     if (typeNode.json().is_string() && typeNode.json() == "group")
       typeNode.fail("a group cannot be a CSG operand",
                     fmt::format("use one of {}; a union (\"op\": \"union\") groups solids", kLeafTypes));
-    const std::string type =
-        readChoice(typeNode, {"csg", "sphere", "box", "cylinder", "cone", "plane", "torus", "mesh"});
-    const ObjectReader r = readerFor(node, type);
+    const std::string type = readChoice(typeNode, keys::kCsgOperandTypes);
+    const ObjectReader r(node, type == "csg" ? "a csg object" : "a " + type, keys::objectKeysOf(type));
 
     Transform world = worldFromParent;
     if (const auto t = r.get("transform")) {
@@ -59,20 +59,6 @@ class CsgReader {
   }
 
  private:
-  static ObjectReader readerFor(const Node& node, const std::string& type) {
-    if (type == "csg") return ObjectReader(node, "a csg object", {"type", "name", "material", "transform", "op", "children"});
-    if (type == "sphere") return ObjectReader(node, "a sphere", {"type", "name", "material", "transform", "center", "radius"});
-    if (type == "box") return ObjectReader(node, "a box", {"type", "name", "material", "transform", "min", "max"});
-    if (type == "cylinder")
-      return ObjectReader(node, "a cylinder", {"type", "name", "material", "transform", "base", "top", "radius"});
-    if (type == "cone")
-      return ObjectReader(node, "a cone",
-                          {"type", "name", "material", "transform", "base", "base_radius", "top", "top_radius"});
-    if (type == "plane") return ObjectReader(node, "a plane", {"type", "name", "material", "transform", "point", "normal"});
-    if (type == "mesh") return ObjectReader(node, "a mesh", {"type", "name", "material", "transform", "file", "smooth"});
-    return ObjectReader(node, "a torus", {"type", "name", "material", "transform", "major_radius", "minor_radius"});
-  }
-
   std::uint32_t readOperation(const ObjectReader& r, const Transform& world, std::optional<MaterialId> material) {
     const std::string op = readChoice(r.require("op"), {"union", "intersection", "difference"});
     const Node list = r.require("children");

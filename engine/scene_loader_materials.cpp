@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra::scene_detail {
@@ -64,9 +65,7 @@ Rgb reflectance(const Node& node, const char* key) {
 
 Material readMaterial(const Node& node, const std::string& name, Diagnostics& diagnostics,
                       TextureLibrary& textures) {
-  const ObjectReader r(node, "a material",
-                       {"diffuse", "emission", "specular", "shininess", "mirror", "transmission", "ior", "absorption",
-                        "texture", "checker"});
+  const ObjectReader r(node, "a material", keys::kMaterial);
   Material m;
   if (const auto n = r.get("diffuse")) m.diffuse = reflectance(*n, "diffuse");
   if (const auto n = r.get("specular")) m.specular = reflectance(*n, "specular");

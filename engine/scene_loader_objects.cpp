@@ -9,6 +9,7 @@
 #include "engine/mesh_import.h"
 #include "engine/polygon_triangulate.h"
 #include "engine/scene_loader_csg.h"
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_meshes.h"
 #include "engine/scene_loader_parts.h"
 
@@ -110,31 +111,14 @@ class ObjectWalker {
 void ObjectWalker::readObject(const Node& node, const Context& context) {
   if (!node.json().is_object()) node.fail(fmt::format("expected an object {{\"type\": ...}}, got {}", describe(node.json())));
   if (!node.json().contains("type"))
-    node.fail("an object needs a \"type\"",
-              "use one of: quad, polygon, sphere, box, cylinder, cone, plane, mesh, group, csg");
-  const std::string type = readChoice(node.member("type"), {"quad", "polygon", "sphere", "box", "cylinder", "cone",
-                                                            "plane", "mesh", "group", "csg"});
+    node.fail("an object needs a \"type\"", fmt::format("use one of: {}", fmt::join(keys::kObjectTypes, ", ")));
+  const std::string type = readChoice(node.member("type"), keys::kObjectTypes);
   if (type == "csg") {
     readCsg(node, context);
     return;
   }
 
-  // Every object takes type, name, material and transform besides its own keys.
-  const ObjectReader r = [&] {
-    if (type == "quad" || type == "polygon")
-      return ObjectReader(node, "a " + type, {"type", "name", "material", "transform", "vertices", "non_planar"});
-    if (type == "sphere") return ObjectReader(node, "a sphere", {"type", "name", "material", "transform", "center", "radius"});
-    if (type == "box") return ObjectReader(node, "a box", {"type", "name", "material", "transform", "min", "max"});
-    if (type == "cylinder")
-      return ObjectReader(node, "a cylinder", {"type", "name", "material", "transform", "base", "top", "radius"});
-    if (type == "cone")
-      return ObjectReader(node, "a cone",
-                          {"type", "name", "material", "transform", "base", "base_radius", "top", "top_radius"});
-    if (type == "plane") return ObjectReader(node, "a plane", {"type", "name", "material", "transform", "point", "normal"});
-    if (type == "mesh")
-      return ObjectReader(node, "a mesh", {"type", "name", "material", "transform", "file", "smooth"});
-    return ObjectReader(node, "a group", {"type", "name", "material", "transform", "children"});
-  }();
+  const ObjectReader r(node, "a " + type, keys::objectKeysOf(type));
 
   const std::string name = r.has("name") ? readString(node.member("name")) : node.path();
   Transform world = context.worldFromParent;

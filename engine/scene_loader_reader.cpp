@@ -73,7 +73,7 @@ void Node::failAtKey(const std::string& what, const std::string& fix) const {
 }
 
 ObjectReader::ObjectReader(const Node& node, std::string_view kindForMessages,
-                           std::initializer_list<std::string_view> keys)
+                           std::span<const std::string_view> keys)
     : node_(node), kind_(kindForMessages) {
   if (!node.json().is_object())
     node.fail(fmt::format("expected {} (a JSON object {{...}}), got {}", kind_, describe(node.json())));
@@ -83,7 +83,7 @@ ObjectReader::ObjectReader(const Node& node, std::string_view kindForMessages,
     const std::string suggestion = didYouMean(key, known);
     node.member(key).failAtKey(
         fmt::format("unknown key \"{}\" in {}", key, node.path()),
-        suggestion.empty() ? fmt::format("{} takes these keys: {}", kind_, join(std::span<const std::string_view>(keys.begin(), keys.size()))) : suggestion);
+        suggestion.empty() ? fmt::format("{} takes these keys: {}", kind_, join(keys)) : suggestion);
   }
 }
 

@@ -48,7 +48,9 @@ class Node {
 /// any other key at that key's location, suggesting the nearest known one.
 class ObjectReader {
  public:
-  ObjectReader(const Node& node, std::string_view kindForMessages, std::initializer_list<std::string_view> keys);
+  ObjectReader(const Node& node, std::string_view kindForMessages, std::span<const std::string_view> keys);
+  ObjectReader(const Node& node, std::string_view kindForMessages, std::initializer_list<std::string_view> keys)
+      : ObjectReader(node, kindForMessages, std::span<const std::string_view>(keys.begin(), keys.size())) {}
 
   const Node& node() const { return node_; }
   bool has(const std::string& key) const { return node_.json().contains(key); }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
 #include "engine/setting_names.h"
 #include "engine/settings_limits.h"
@@ -69,8 +70,7 @@ Vec3 direction(const Node& node, const char* meaning) {
 }  // namespace
 
 void readCamera(const Node& node, Camera& camera) {
-  const ObjectReader r(node, "camera",
-                       {"eye", "look_at", "up", "fov_y", "resolution", "lens_radius", "focus_distance"});
+  const ObjectReader r(node, "camera", keys::kCamera);
   const Node lookAtNode = r.require("look_at");
   camera.eye = readVec3(r.require("eye"));
   camera.lookAt = readVec3(lookAtNode);
@@ -118,9 +118,7 @@ void readCamera(const Node& node, Camera& camera) {
 
 void readRenderSettings(const Node& node, RenderSettings& s) {
   using namespace limits;
-  const ObjectReader r(node, "render",
-                       {"spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure",
-                        "tone_map", "ambient", "fresnel", "adaptive"});
+  const ObjectReader r(node, "render", keys::kRender);
   if (const auto n = r.get("spp")) s.spp = int(readSetting(*n, kSpp));
   if (const auto n = r.get("max_depth")) s.maxDepth = int(readSetting(*n, kMaxDepth));
   if (const auto n = r.get("seed")) s.seed = std::uint64_t(readSetting(*n, kSeed));
@@ -128,7 +126,7 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
   if (const auto n = r.get("min_weight")) s.minWeight = float(readSetting(*n, kMinWeight));
   if (const auto n = r.get("light_samples")) s.lightSamples = int(readSetting(*n, kLightSamples));
   if (const auto f = r.get("filter")) {
-    const ObjectReader fr(*f, "filter", {"type", "radius"});
+    const ObjectReader fr(*f, "filter", keys::kFilter);
     if (const auto t = fr.get("type")) s.filter = readSettingChoice<FilterKind>(*t);
     if (const auto radius = fr.get("radius")) s.filterRadius = float(readSetting(*radius, kFilterRadius));
   }
@@ -141,10 +139,7 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {
   using namespace limits;
-  const ObjectReader r(node, "radiosity",
-                       {"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",
-                        "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold",
-                        "adaptive_passes", "max_elements"});
+  const ObjectReader r(node, "radiosity", keys::kRadiosity);
   if (const auto n = r.get("max_element_area")) s.maxElementArea = readSetting(*n, kMaxElementArea);
   if (const auto n = r.get("max_element_edge")) s.maxElementEdge = readSetting(*n, kMaxElementEdge);
   if (const auto n = r.get("tessellation_tolerance")) s.tessellationTolerance = readSetting(*n, kTessellationTolerance);

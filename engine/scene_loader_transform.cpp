@@ -2,6 +2,7 @@
 // (scale first, then rotate, then translate), or {"matrix"}: 4 rows of 4.
 #include <fmt/format.h>
 
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
 
 namespace penumbra::scene_detail {
@@ -34,7 +35,7 @@ Mat4 readMatrix(const Node& node) {
 }  // namespace
 
 Transform readTransform(const Node& node) {
-  const ObjectReader r(node, "a transform", {"translate", "rotate", "scale", "matrix"});
+  const ObjectReader r(node, "a transform", keys::kTransform);
   if (const auto matrix = r.get("matrix")) {
     if (r.has("translate") || r.has("rotate") || r.has("scale"))
       matrix->failAtKey("\"matrix\" cannot be combined with translate, rotate or scale",

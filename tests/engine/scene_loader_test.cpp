@@ -7,8 +7,12 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <string>
+#include <vector>
 
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_test_util.h"
+#include "engine/setting_names.h"
 
 namespace penumbra {
 namespace {
@@ -532,38 +536,64 @@ TEST(SceneLoader, ShippedScenesLoad) {
 }
 
 // The schema is documentation (no validator library is available to run it);
-// this keeps its key lists in step with what the loader accepts.
-TEST(SceneLoader, SchemaListsTheLoadersKeys) {
+// these keep it in step with what the loader accepts, read from the loader's
+// own tables (engine/scene_loader_keys.h, engine/setting_names.h).
+std::set<std::string> keysOf(const nlohmann::json& object) {
+  std::set<std::string> keys;
+  if (!object.is_object() || !object.contains("properties")) return keys;
+  for (const auto& [k, v] : object["properties"].items()) keys.insert(k);
+  return keys;
+}
+
+std::set<std::string> asSet(scene_detail::keys::KeyList keys) { return {keys.begin(), keys.end()}; }
+
+nlohmann::json readSchema() {
   std::ifstream in(PENUMBRA_SOURCE_DIR "/scenes/penumbra.schema.json");
-  ASSERT_TRUE(in.good());
-  const nlohmann::json schema = nlohmann::json::parse(in);
+  EXPECT_TRUE(in.good());
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json::object();
+}
+
+TEST(SceneLoader, SchemaListsTheLoadersKeys) {
+  namespace keys = scene_detail::keys;
+  const nlohmann::json schema = readSchema();
   EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
-  const auto keysOf = [](const nlohmann::json& object) {
-    std::set<std::string> keys;
-    for (const auto& [k, v] : object["properties"].items()) keys.insert(k);
-    return keys;
-  };
-  EXPECT_EQ(keysOf(schema), (std::set<std::string>{"$schema", "format", "camera", "render", "materials", "objects",
-                                                   "lights", "radiosity"}));
+  EXPECT_EQ(keysOf(schema), asSet(keys::kScene));
   const nlohmann::json& defs = schema["$defs"];
-  EXPECT_EQ(keysOf(defs["camera"]), (std::set<std::string>{"eye", "look_at", "up", "fov_y", "resolution",
-                                                           "lens_radius", "focus_distance"}));
-  EXPECT_EQ(keysOf(defs["render"]), (std::set<std::string>{"spp", "max_depth", "seed", "integrator", "min_weight",
-                                                           "light_samples", "filter", "exposure", "tone_map",
-                                                           "ambient", "fresnel", "adaptive"}));
-  EXPECT_EQ(keysOf(defs["radiosity"]),
-            (std::set<std::string>{"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors",
-                                   "hemicube_resolution",
-                                   "raycast_samples", "solver", "tolerance", "max_iterations",
-                                   "adaptive_threshold", "adaptive_passes", "max_elements"}));
-  EXPECT_EQ(keysOf(defs["material"]), (std::set<std::string>{"diffuse", "emission", "specular", "shininess", "mirror",
-                                                             "transmission", "ior", "absorption", "texture",
-                                                             "checker"}));
-  EXPECT_EQ(keysOf(defs["transform"]), (std::set<std::string>{"translate", "rotate", "scale", "matrix"}));
-  for (const char* polygon : {"quad", "polygon"})
-    EXPECT_EQ(keysOf(defs[polygon]),
-              (std::set<std::string>{"type", "name", "material", "transform", "vertices", "non_planar"}))
-        << polygon;
+  EXPECT_EQ(keysOf(defs["camera"]), asSet(keys::kCamera));
+  EXPECT_EQ(keysOf(defs["render"]), asSet(keys::kRender));
+  EXPECT_EQ(keysOf(defs["render"]["properties"]["filter"]), asSet(keys::kFilter));
+  EXPECT_EQ(keysOf(defs["radiosity"]), asSet(keys::kRadiosity));
+  EXPECT_EQ(keysOf(defs["material"]), asSet(keys::kMaterial));
+  EXPECT_EQ(keysOf(defs["transform"]), asSet(keys::kTransform));
+  for (const keys::ObjectKind& kind : keys::kObjectKinds)
+    EXPECT_EQ(keysOf(defs.value(std::string(kind.type), nlohmann::json::object())), asSet(kind.keys)) << kind.type;
+  std::set<std::string> objectTypes, operandTypes;
+  for (const auto& type : defs["object"]["properties"]["type"]["enum"]) objectTypes.insert(type.get<std::string>());
+  for (const auto& operand : defs["csg"]["properties"]["children"]["items"]["anyOf"])
+    operandTypes.insert(operand["$ref"].get<std::string>().substr(std::string("#/$defs/").size()));
+  EXPECT_EQ(objectTypes, asSet(keys::kObjectTypes));
+  EXPECT_EQ(operandTypes, asSet(keys::kCsgOperandTypes));
+}
+
+/// The schema's enum and default of a setting against its name table.
+template <class Enum>
+void expectSchemaNames(const nlohmann::json& property, Enum defaultValue) {
+  std::vector<std::string> listed;
+  for (const auto& name : property["enum"]) listed.push_back(name.get<std::string>());
+  const auto names = settingNames<Enum>();
+  EXPECT_EQ(listed, std::vector<std::string>(names.begin(), names.end()));
+  EXPECT_EQ(property["default"], std::string(settingName(defaultValue)));
+}
+
+TEST(SceneLoader, SchemaNamesTheSettingsChoices) {
+  const nlohmann::json schema = readSchema();
+  const nlohmann::json& render = schema["$defs"]["render"]["properties"];
+  const nlohmann::json& radiosity = schema["$defs"]["radiosity"]["properties"];
+  expectSchemaNames(render["filter"]["properties"]["type"], RenderSettings{}.filter);
+  expectSchemaNames(render["tone_map"], RenderSettings{}.toneMap);
+  expectSchemaNames(render["fresnel"], RenderSettings{}.fresnel);
+  expectSchemaNames(radiosity["form_factors"], RadiositySettings{}.formFactors);
+  expectSchemaNames(radiosity["solver"], RadiositySettings{}.solver);
 }
 
 }  // namespace
