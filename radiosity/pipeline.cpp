@@ -34,13 +34,19 @@ Result<Solution> runSolver(SolverKind solver, const RadiositySystem& system, con
   return solveSouthwell(system, columns, options);
 }
 
-void recordChecks(Stats& stats, const FormFactorChecks& c) {
-  stats.set("form_factors.reciprocity_error", c.reciprocityError);
+/// The per-row checks: all that rows computed on demand can give.
+void recordRowChecks(Stats& stats, const FormFactorChecks& c) {
   stats.set("form_factors.min_row_sum", c.minRowSum);
   stats.set("form_factors.max_row_sum", c.maxRowSum);
   stats.set("form_factors.rows_above_one", std::int64_t(c.rowsAboveOne));
   stats.set("form_factors.negative", std::int64_t(c.negative));
   stats.set("form_factors.not_finite", std::int64_t(c.notFinite));
+}
+
+/// The checks of a dense F: reciprocity needs pairs of rows, the count of nonzeros all of them.
+void recordChecks(Stats& stats, const FormFactorChecks& c) {
+  stats.set("form_factors.reciprocity_error", c.reciprocityError);
+  recordRowChecks(stats, c);
   stats.set("form_factors.nonzero", std::int64_t(c.nonzero));
 }
 
@@ -58,191 +64,261 @@ void recordCounters(Stats& stats, const FormFactorCounters& c, double seconds) {
   }
 }
 
-}  // namespace
+/// Negative or non-finite form factors are a bug in the method, never the scene's doing.
+Status checkNoBadEntries(FormFactorKind method, const FormFactorChecks& c) {
+  if (c.negative + c.notFinite == 0) return {};
+  return Error{fmt::format("the {} form factors hold {} negative and {} NaN or infinite entries; this is a bug",
+                           settingName(method), c.negative, c.notFinite)};
+}
 
-Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
-  const RadiositySettings& settings = options.settings;
-  if (Status s = validateSettings(settings); !s) return s.error();
+/// Everything the options ask for that can be refused before any work.
+Status checkOptions(const RadiosityOptions& options) {
+  if (Status s = validateSettings(options.settings); !s) return s;
   if (options.device != "cpu" && options.device != "cuda")
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
-    if (Status s = checkGpuSolve(settings.solver, options.gpu); !s) return s.error();
-  const bool gpuFormFactors = options.device == "cuda" && settings.formFactors == FormFactorKind::Raycast;
+    if (Status s = checkGpuSolve(options.settings.solver, options.gpu); !s) return s;
+  return {};
+}
 
-  if (settings.adaptiveThreshold > 0.0 && !options.mesh) return solveRadiosityAdaptive(scene, options, diagnostics);
+/// The raycast method's visibility rays are traced on the GPU(s) (radiosity/gpu_form_factors.h).
+bool raycastOnGpu(const RadiosityOptions& options) {
+  return options.device == "cuda" && options.settings.formFactors == FormFactorKind::Raycast;
+}
 
-  RadiosityResult result;
-  Stats& stats = result.stats;
-  auto start = std::chrono::steady_clock::now();
+/// What both solves start from besides the mesh and its system: the BVH the
+/// analytic and raycast methods see occluders through, and each element's
+/// open fraction (radiosity/open_area.h).
+struct Occlusion {
+  std::unique_ptr<EmbreeVisibility> visibility;  // null for the hemicube and for raycast on the GPU
+  std::vector<double> open;                      // empty when areas are not restricted
+};
+
+/// The mesh, its system and the mesh.* figures.
+Status meshScene(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics,
+                 RadiosityResult& result) {
+  const auto start = std::chrono::steady_clock::now();
   result.mesh = options.mesh ? *options.mesh : meshForSolve(scene, options, diagnostics);
   result.system = makeSystem(result.mesh, scene);
-  const std::size_t n = result.mesh.size();
+  Stats& stats = result.stats;
   stats.set("mesh.seconds", since(start));
   stats.set("mesh.patches", std::int64_t(result.mesh.patches.size()));
-  stats.set("mesh.elements", std::int64_t(n));
+  stats.set("mesh.elements", std::int64_t(result.mesh.size()));
   stats.set("mesh.vertices", std::int64_t(result.mesh.vertices.size()));
-  if (n == 0) return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
-  // Before the open-area strata and the BVH: a dense F that cannot fit is
-  // known from n alone, and on a large mesh those take a minute.
+  if (result.mesh.size() == 0)
+    return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
+  return {};
+}
+
+/// Where F lives while the system is solved.
+enum class Storage { Dense, RowsOnDemand };
+
+/// Dense when F of n elements fits in memory; otherwise rows on demand, or an
+/// Error where the solve can not do without the dense F (every solver but
+/// Southwell, and --matrix).
+Result<Storage> chooseStorage(std::size_t n, const RadiosityOptions& options) {
   const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
   const Status fits = checkDenseFormFactorsFit(n, available);
-  if (!fits.ok() && (settings.solver != SolverKind::Southwell || options.keepMatrix)) {
-    const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
-    return Error{fits.message() + why};
-  }
+  if (fits.ok()) return Storage::Dense;
+  if (options.settings.solver == SolverKind::Southwell && !options.keepMatrix) return Storage::RowsOnDemand;
+  const std::string why = options.keepMatrix ? " (--matrix needs the dense matrix)" : "";
+  return Error{fits.message() + why};
+}
 
-  std::unique_ptr<EmbreeVisibility> visibility;
-  if (settings.formFactors != FormFactorKind::Hemicube && !gpuFormFactors) {  // analytic and raycast trace visibility
-    start = std::chrono::steady_clock::now();
+Result<Occlusion> prepareOcclusion(const Scene& scene, const RadiosityOptions& options, const RadiosityMesh& mesh,
+                                   Stats& stats) {
+  Occlusion occlusion;
+  const FormFactorKind method = options.settings.formFactors;
+  if (method != FormFactorKind::Hemicube && !raycastOnGpu(options)) {
+    const auto start = std::chrono::steady_clock::now();
     Result<std::unique_ptr<EmbreeVisibility>> built = EmbreeVisibility::build(scene);
     if (!built) return built.error();
-    visibility = std::move(built.value());
+    occlusion.visibility = std::move(built.value());
     stats.set("bvh.build_seconds", since(start));
   }
-  // Elements partly inside solids solve for their open part (radiosity/open_area.h); the hemicube's
+  // Elements partly inside solids solve for their open part; the hemicube's
   // centroid rows are point estimates that a buried share does not dilute.
-  std::vector<double> open;
-  if (options.restrictToOpenArea && settings.formFactors != FormFactorKind::Hemicube) {
-    start = std::chrono::steady_clock::now();
+  if (options.restrictToOpenArea && method != FormFactorKind::Hemicube) {
+    const auto start = std::chrono::steady_clock::now();
     std::unique_ptr<EmbreeVisibility> own;
-    if (!visibility) {
+    if (!occlusion.visibility) {
       Result<std::unique_ptr<EmbreeVisibility>> built = EmbreeVisibility::build(scene);
       if (!built) return built.error();
       own = std::move(built.value());
     }
-    const EmbreeVisibility& tracer = visibility ? *visibility : *own;
-    Progress progress("open area", n, "elements", options.showProgress);
-    open = openFractions(result.mesh, tracer.embree(), tracer.margin(), options.seed,
-                         [&progress](std::size_t done) { progress.advance(done); });
+    const EmbreeVisibility& tracer = occlusion.visibility ? *occlusion.visibility : *own;
+    Progress progress("open area", mesh.size(), "elements", options.showProgress);
+    occlusion.open = openFractions(mesh, tracer.embree(), tracer.margin(), options.seed,
+                                   [&progress](std::size_t done) { progress.advance(done); });
     progress.finish();
-    stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
+    stats.set("mesh.buried_elements", std::int64_t(std::count(occlusion.open.begin(), occlusion.open.end(), 0.0)));
     stats.set("mesh.open_area_seconds", since(start));
   }
-  // The share of the meshed area the system solves on, once the areas are restricted.
-  const auto recordOpenArea = [&] {
-    if (open.empty()) return;
-    double total = 0.0, openArea = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      total += result.mesh.elements[i].area;
-      openArea += result.system.area[i];
-    }
-    stats.set("mesh.open_area_fraction", total > 0.0 ? openArea / total : 1.0);
-  };
-  const FormFactorOptions ffOptions = FormFactorOptions::from(settings, options.seed, visibility.get());
-  Result<std::unique_ptr<FormFactorMethod>> made = makeFormFactorMethod(settings.formFactors, result.mesh, ffOptions);
-  if (!made) return made.error();
-  std::unique_ptr<FormFactorMethod> method = std::move(made.value());
-  stats.set("form_factors.method", std::string(settingName(settings.formFactors)));
+  return occlusion;
+}
 
-  stats.set("form_factors.dense_bytes", FormFactorMatrix::bytesFor(n));
-  SolveOptions solve;
-  solve.tolerance = settings.tolerance;
-  solve.maxIterations = settings.maxIterations;
-  solve.cancel = options.cancel;
-  // The caller's callback, then the status line; without a dense F (rows on
-  // demand) Southwell's residual is a bound.
-  const auto reportingTo = [&](StatusLine& status, bool residualIsBound) {
-    SolveOptions withStatus = solve;
-    withStatus.onIteration = [&options, &status, tolerance = settings.tolerance,
-                              residualIsBound](const IterationReport& report) {
-      if (options.onIteration) options.onIteration(report);
-      status.update(formatSolveStatus(report, tolerance, residualIsBound));
-    };
-    return withStatus;
-  };
-  stats.set("solver.name", std::string(settingName(settings.solver)));
-
-  Result<Solution> solved = Error{""};
-  if (fits.ok()) {
-    start = std::chrono::steady_clock::now();
-    FormFactorCounters counters;
-    FormFactorMatrix f;
-    if (gpuFormFactors) {
-      GpuFormFactorFigures figures;
-      Result<FormFactorMatrix> computed =
-          computeRaycastFormFactorsOnGpu(scene, result.mesh, ffOptions, options.gpu, counters, &figures);
-      if (!computed) return computed.error();
-      f = std::move(computed.value());
-      stats.set("form_factors.device", std::string("cuda"));
-      stats.set("form_factors.gpu_trace_seconds", figures.traceSeconds);
-      stats.set("form_factors.gpu_sample_seconds", figures.sampleSeconds);
-      stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
-      stats.set("bvh.triangles", std::int64_t(figures.triangles));
-    } else {
-      Progress progress("form factors", n, "rows", options.showProgress);
-      f = computeFormFactorMatrix(*method, n, counters, [&progress](std::size_t rows) { progress.advance(rows); });
-      progress.finish();
-    }
-    if (!open.empty()) restrictToOpenArea(f, open, result.system.area);
-    recordOpenArea();
-    recordCounters(stats, counters, since(start));
-    const FormFactorChecks checks = checkFormFactors(f, result.system.area);
-    recordChecks(stats, checks);
-    if (checks.negative + checks.notFinite > 0)
-      return Error{fmt::format("the {} form factors hold {} negative and {} NaN or infinite entries; this is a bug",
-                               settingName(settings.formFactors), checks.negative, checks.notFinite)};
-    result.checks = checks;
-    stats.set("solver.storage", std::string("dense"));
-    start = std::chrono::steady_clock::now();
-    StatusLine status("solve", options.showProgress);
-    const SolveOptions reporting = reportingTo(status, false);
-    solved = options.device == "cuda" ? solveJacobiOnGpu(result.system, f, reporting, options.gpu, &stats)
-                                      : runSolver(settings.solver, result.system, f, reporting);
-    status.finish();
-    stats.set("solver.seconds", since(start));
-    if (solved) {
-      const EnergyBalance balance = energyBalance(result.system, f, solved->radiosity);
-      const auto total = [](const DVec3& v) { return v.x + v.y + v.z; };
-      stats.set("energy.emitted", total(balance.emitted));
-      stats.set("energy.absorbed", total(balance.absorbed));
-      stats.set("energy.escaped", total(balance.escaped));
-    }
-    if (options.keepMatrix) result.formFactors = std::move(f);
-  } else {
-    spdlog::info("dense F would not fit; progressive refinement computes rows on demand ({} elements)", n);
-    stats.set("solver.storage", std::string("rows on demand"));
-    start = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < open.size(); ++i) result.system.area[i] *= open[i];
-    recordOpenArea();
-    if (!open.empty()) method = restrictToOpenArea(std::move(method), open);
-    OnDemandColumns columns(*method, result.system.area);
-    StatusLine status("solve", options.showProgress);
-    solved = solveSouthwell(result.system, columns, reportingTo(status, true));
-    status.finish();
-    const double seconds = since(start);
-    stats.set("solver.seconds", seconds);
-    recordCounters(stats, columns.counters(), seconds);
-    stats.set("form_factors.rows_computed", std::int64_t(columns.rowsComputed()));
-    const FormFactorChecks& checks = columns.checks();
-    stats.set("form_factors.min_row_sum", checks.minRowSum);
-    stats.set("form_factors.max_row_sum", checks.maxRowSum);
-    stats.set("form_factors.rows_above_one", std::int64_t(checks.rowsAboveOne));
-    stats.set("form_factors.negative", std::int64_t(checks.negative));
-    stats.set("form_factors.not_finite", std::int64_t(checks.notFinite));
-    if (checks.negative + checks.notFinite > 0)
-      return Error{fmt::format("the {} form factors hold {} negative and {} NaN or infinite entries; this is a bug",
-                               settingName(settings.formFactors), checks.negative, checks.notFinite)};
+/// The share of the meshed area the system solves on, once the areas are restricted.
+void recordOpenAreaFraction(const RadiosityResult& result, std::span<const double> open, Stats& stats) {
+  if (open.empty()) return;
+  double total = 0.0, openArea = 0.0;
+  for (std::size_t i = 0; i < result.mesh.size(); ++i) {
+    total += result.mesh.elements[i].area;
+    openArea += result.system.area[i];
   }
-  if (!solved) return solved.error();
-  result.solution = std::move(solved.value());
+  stats.set("mesh.open_area_fraction", total > 0.0 ? openArea / total : 1.0);
+}
+
+/// The solve's options with the caller's callback and then the status line
+/// on every iteration; without a dense F (rows on demand) Southwell's
+/// residual is a bound.
+SolveOptions reportingTo(const RadiosityOptions& options, StatusLine& status, bool residualIsBound) {
+  SolveOptions solve;
+  solve.tolerance = options.settings.tolerance;
+  solve.maxIterations = options.settings.maxIterations;
+  solve.cancel = options.cancel;
+  solve.onIteration = [&options, &status, tolerance = options.settings.tolerance,
+                       residualIsBound](const IterationReport& report) {
+    if (options.onIteration) options.onIteration(report);
+    status.update(formatSolveStatus(report, tolerance, residualIsBound));
+  };
+  return solve;
+}
+
+/// F in full (on the CPU, or raycast on the GPU), checked, then solved with
+/// the chosen solver; F is kept in the result when options.keepMatrix.
+Result<Solution> solveDense(const Scene& scene, const RadiosityOptions& options, const FormFactorMethod& method,
+                            const FormFactorOptions& ffOptions, const Occlusion& occlusion, RadiosityResult& result) {
+  Stats& stats = result.stats;
+  const std::size_t n = result.mesh.size();
+  auto start = std::chrono::steady_clock::now();
+  FormFactorCounters counters;
+  FormFactorMatrix f;
+  if (raycastOnGpu(options)) {
+    GpuFormFactorFigures figures;
+    Result<FormFactorMatrix> computed =
+        computeRaycastFormFactorsOnGpu(scene, result.mesh, ffOptions, options.gpu, counters, &figures);
+    if (!computed) return computed.error();
+    f = std::move(computed.value());
+    stats.set("form_factors.device", std::string("cuda"));
+    stats.set("form_factors.gpu_trace_seconds", figures.traceSeconds);
+    stats.set("form_factors.gpu_sample_seconds", figures.sampleSeconds);
+    stats.set("bvh.build_seconds", figures.bvhBuildSeconds);
+    stats.set("bvh.triangles", std::int64_t(figures.triangles));
+  } else {
+    Progress progress("form factors", n, "rows", options.showProgress);
+    f = computeFormFactorMatrix(method, n, counters, [&progress](std::size_t rows) { progress.advance(rows); });
+    progress.finish();
+  }
+  if (!occlusion.open.empty()) restrictToOpenArea(f, occlusion.open, result.system.area);
+  recordOpenAreaFraction(result, occlusion.open, stats);
+  recordCounters(stats, counters, since(start));
+  const FormFactorChecks checks = checkFormFactors(f, result.system.area);
+  recordChecks(stats, checks);
+  if (Status s = checkNoBadEntries(options.settings.formFactors, checks); !s) return s.error();
+  result.checks = checks;
+  stats.set("solver.storage", std::string("dense"));
+
+  start = std::chrono::steady_clock::now();
+  StatusLine status("solve", options.showProgress);
+  const SolveOptions reporting = reportingTo(options, status, false);
+  Result<Solution> solved = options.device == "cuda"
+                                ? solveJacobiOnGpu(result.system, f, reporting, options.gpu, &stats)
+                                : runSolver(options.settings.solver, result.system, f, reporting);
+  status.finish();
+  stats.set("solver.seconds", since(start));
+  if (solved) {
+    const EnergyBalance balance = energyBalance(result.system, f, solved->radiosity);
+    const auto total = [](const DVec3& v) { return v.x + v.y + v.z; };
+    stats.set("energy.emitted", total(balance.emitted));
+    stats.set("energy.absorbed", total(balance.absorbed));
+    stats.set("energy.escaped", total(balance.escaped));
+  }
+  if (options.keepMatrix) result.formFactors = std::move(f);
+  return solved;
+}
+
+/// Southwell's progressive refinement with F's rows computed as it shoots
+/// them, for meshes whose dense F would not fit.
+Result<Solution> solveOnDemand(const RadiosityOptions& options, std::unique_ptr<FormFactorMethod> method,
+                               const Occlusion& occlusion, RadiosityResult& result) {
+  Stats& stats = result.stats;
+  spdlog::info("dense F would not fit; progressive refinement computes rows on demand ({} elements)",
+               result.mesh.size());
+  stats.set("solver.storage", std::string("rows on demand"));
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<double>& open = occlusion.open;
+  for (std::size_t i = 0; i < open.size(); ++i) result.system.area[i] *= open[i];
+  recordOpenAreaFraction(result, open, stats);
+  if (!open.empty()) method = restrictToOpenArea(std::move(method), open);
+  OnDemandColumns columns(*method, result.system.area);
+  StatusLine status("solve", options.showProgress);
+  Result<Solution> solved = solveSouthwell(result.system, columns, reportingTo(options, status, true));
+  status.finish();
+  const double seconds = since(start);
+  stats.set("solver.seconds", seconds);
+  recordCounters(stats, columns.counters(), seconds);
+  stats.set("form_factors.rows_computed", std::int64_t(columns.rowsComputed()));
+  recordRowChecks(stats, columns.checks());
+  if (Status s = checkNoBadEntries(options.settings.formFactors, columns.checks()); !s) return s.error();
+  return solved;
+}
+
+/// The solver.* figures of the solution, with this machine's read bandwidth
+/// beside Jacobi's when asked.
+void recordSolution(const RadiosityOptions& options, RadiosityResult& result) {
+  Stats& stats = result.stats;
   const Solution& s = result.solution;
   stats.set("solver.iterations", std::int64_t(s.iterations));
   stats.set("solver.residual", s.residual);
   stats.set("solver.residual_is_bound", std::int64_t(s.residualIsBound));
   stats.set("solver.converged", std::int64_t(s.converged));
-  stats.set("solver.tolerance", settings.tolerance);
-  if (s.iterations > 0) {
-    // Jacobi makes iterations + 1 products; each reads F once.
-    const double perIteration = stats.number("solver.seconds") / (s.iterations + 1);
-    stats.set("solver.seconds_per_iteration", perIteration);
-    if (options.measureBandwidth && settings.solver == SolverKind::Jacobi && result.checks && options.device == "cpu") {
-      const double matrixBytes = FormFactorMatrix::bytesFor(n);
-      const double bandwidth = measureReadBandwidth(std::size_t(std::max(matrixBytes, 256.0 * 1024 * 1024)));
-      stats.set("memory.read_bytes_per_second", bandwidth);
-      stats.set("solver.matrix_bytes_per_second", matrixBytes / perIteration);
-      if (bandwidth > 0.0) stats.set("solver.bandwidth_fraction", matrixBytes / perIteration / bandwidth);
-    }
+  stats.set("solver.tolerance", options.settings.tolerance);
+  if (s.iterations == 0) return;
+  // Jacobi makes iterations + 1 products; each reads F once.
+  const double perIteration = stats.number("solver.seconds") / (s.iterations + 1);
+  stats.set("solver.seconds_per_iteration", perIteration);
+  if (options.measureBandwidth && options.settings.solver == SolverKind::Jacobi && result.checks &&
+      options.device == "cpu") {
+    const double matrixBytes = FormFactorMatrix::bytesFor(result.mesh.size());
+    const double bandwidth = measureReadBandwidth(std::size_t(std::max(matrixBytes, 256.0 * 1024 * 1024)));
+    stats.set("memory.read_bytes_per_second", bandwidth);
+    stats.set("solver.matrix_bytes_per_second", matrixBytes / perIteration);
+    if (bandwidth > 0.0) stats.set("solver.bandwidth_fraction", matrixBytes / perIteration / bandwidth);
   }
+}
+
+}  // namespace
+
+Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
+  if (Status s = checkOptions(options); !s) return s.error();
+  if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
+    return solveRadiosityAdaptive(scene, options, diagnostics);
+
+  RadiosityResult result;
+  Stats& stats = result.stats;
+  if (Status s = meshScene(scene, options, diagnostics, result); !s) return s.error();
+  // Before the open-area strata and the BVH: a dense F that cannot fit is
+  // known from n alone, and on a large mesh those take a minute.
+  const Result<Storage> storage = chooseStorage(result.mesh.size(), options);
+  if (!storage) return storage.error();
+  Result<Occlusion> occlusion = prepareOcclusion(scene, options, result.mesh, stats);
+  if (!occlusion) return occlusion.error();
+
+  const RadiositySettings& settings = options.settings;
+  const FormFactorOptions ffOptions = FormFactorOptions::from(settings, options.seed, occlusion->visibility.get());
+  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod(settings.formFactors, result.mesh, ffOptions);
+  if (!method) return method.error();
+  stats.set("form_factors.method", std::string(settingName(settings.formFactors)));
+  stats.set("form_factors.dense_bytes", FormFactorMatrix::bytesFor(result.mesh.size()));
+  stats.set("solver.name", std::string(settingName(settings.solver)));
+
+  Result<Solution> solved =
+      storage.value() == Storage::Dense
+          ? solveDense(scene, options, *method.value(), ffOptions, occlusion.value(), result)
+          : solveOnDemand(options, std::move(method.value()), occlusion.value(), result);
+  if (!solved) return solved.error();
+  result.solution = std::move(solved.value());
+  recordSolution(options, result);
   stats.set("device", options.device);
   return result;
 }

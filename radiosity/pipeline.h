@@ -63,7 +63,7 @@ struct RadiosityResult {
   Stats stats;
 };
 
-/// Runs everything; an unknown method or solver, a matrix too large for the
+/// Runs everything; settings outside their limits, a matrix too large for the
 /// memory, a system with no steady state or an Embree failure gives one Error.
 /// With settings.adaptiveThreshold > 0 (and no options.mesh) it refines and
 /// solves again (radiosity/adaptive.h).
