@@ -6,7 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
+#include "engine/setting_names.h"
 #include "engine/settings_limits.h"
 
 namespace penumbra::scene_detail {
@@ -24,6 +26,13 @@ double readSetting(const Node& node, const RealLimit& limit) {
   if (const std::string why = outOfRange(limit, v); !why.empty())
     node.fail(fmt::format("{} is out of range", number(v)), why);
   return v;
+}
+
+/// One of an enumerated setting's names (engine/setting_names.h), as its value.
+template <class Enum>
+Enum readSettingChoice(const Node& node) {
+  static constexpr auto kNames = settingNames<Enum>();
+  return *parseSetting<Enum>(readChoice(node, kNames));
 }
 
 // Angle between two non-zero directions below which they count as parallel.
@@ -61,8 +70,7 @@ Vec3 direction(const Node& node, const char* meaning) {
 }  // namespace
 
 void readCamera(const Node& node, Camera& camera) {
-  const ObjectReader r(node, "camera",
-                       {"eye", "look_at", "up", "fov_y", "resolution", "lens_radius", "focus_distance"});
+  const ObjectReader r(node, "camera", keys::kCamera);
   const Node lookAtNode = r.require("look_at");
   camera.eye = readVec3(r.require("eye"));
   camera.lookAt = readVec3(lookAtNode);
@@ -110,9 +118,7 @@ void readCamera(const Node& node, Camera& camera) {
 
 void readRenderSettings(const Node& node, RenderSettings& s) {
   using namespace limits;
-  const ObjectReader r(node, "render",
-                       {"spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure",
-                        "tone_map", "ambient", "fresnel", "adaptive"});
+  const ObjectReader r(node, "render", keys::kRender);
   if (const auto n = r.get("spp")) s.spp = int(readSetting(*n, kSpp));
   if (const auto n = r.get("max_depth")) s.maxDepth = int(readSetting(*n, kMaxDepth));
   if (const auto n = r.get("seed")) s.seed = std::uint64_t(readSetting(*n, kSeed));
@@ -120,36 +126,27 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
   if (const auto n = r.get("min_weight")) s.minWeight = float(readSetting(*n, kMinWeight));
   if (const auto n = r.get("light_samples")) s.lightSamples = int(readSetting(*n, kLightSamples));
   if (const auto f = r.get("filter")) {
-    const ObjectReader fr(*f, "filter", {"type", "radius"});
-    if (const auto t = fr.get("type")) {
-      const std::string type = readChoice(*t, {"box", "tent", "gaussian", "mitchell"});
-      s.filter = type == "box"    ? FilterKind::Box
-                 : type == "tent" ? FilterKind::Tent
-                 : type == "gaussian" ? FilterKind::Gaussian
-                                      : FilterKind::Mitchell;
-    }
+    const ObjectReader fr(*f, "filter", keys::kFilter);
+    if (const auto t = fr.get("type")) s.filter = readSettingChoice<FilterKind>(*t);
     if (const auto radius = fr.get("radius")) s.filterRadius = float(readSetting(*radius, kFilterRadius));
   }
   if (const auto n = r.get("exposure")) s.exposure = float(readSetting(*n, kExposure));
-  if (const auto n = r.get("tone_map")) s.toneMap = readChoice(*n, {"clamp", "reinhard", "aces"});
+  if (const auto n = r.get("tone_map")) s.toneMap = readSettingChoice<ToneMap>(*n);
   if (const auto n = r.get("ambient")) s.ambient = float(readSetting(*n, kAmbient));
-  if (const auto n = r.get("fresnel")) s.fresnel = readChoice(*n, {"exact", "schlick"});
+  if (const auto n = r.get("fresnel")) s.fresnel = readSettingChoice<FresnelMode>(*n);
   if (const auto n = r.get("adaptive")) s.adaptiveThreshold = float(readSetting(*n, kAdaptive));
 }
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {
   using namespace limits;
-  const ObjectReader r(node, "radiosity",
-                       {"max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",
-                        "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold",
-                        "adaptive_passes", "max_elements"});
+  const ObjectReader r(node, "radiosity", keys::kRadiosity);
   if (const auto n = r.get("max_element_area")) s.maxElementArea = readSetting(*n, kMaxElementArea);
   if (const auto n = r.get("max_element_edge")) s.maxElementEdge = readSetting(*n, kMaxElementEdge);
   if (const auto n = r.get("tessellation_tolerance")) s.tessellationTolerance = readSetting(*n, kTessellationTolerance);
-  if (const auto n = r.get("form_factors")) s.formFactors = readChoice(*n, {"hemicube", "raycast", "analytic"});
+  if (const auto n = r.get("form_factors")) s.formFactors = readSettingChoice<FormFactorKind>(*n);
   if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readSetting(*n, kHemicubeResolution));
   if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readSetting(*n, kRaycastSamples));
-  if (const auto n = r.get("solver")) s.solver = readChoice(*n, {"jacobi", "gauss-seidel", "southwell"});
+  if (const auto n = r.get("solver")) s.solver = readSettingChoice<SolverKind>(*n);
   if (const auto n = r.get("tolerance")) s.tolerance = readSetting(*n, kTolerance);
   if (const auto n = r.get("max_iterations")) s.maxIterations = int(readSetting(*n, kMaxIterations));
   if (const auto n = r.get("adaptive_threshold")) s.adaptiveThreshold = readSetting(*n, kAdaptiveThreshold);

@@ -1,23 +1,22 @@
 #pragma once
 // The `render` and `radiosity` sections of a scene file. Command-line flags
-// override them; the defaults here are the documented defaults.
+// override them; the defaults here are the documented defaults. The names of
+// the enumerations' values, as files and flags spell them, are
+// engine/setting_names.h's.
 #include <cstdint>
 #include <string>
 
 namespace penumbra {
 
 enum class FilterKind { Box, Tent, Gaussian, Mitchell };
-
-/// "box", "tent", "gaussian", "mitchell", for messages and stats.
-inline const char* filterName(FilterKind kind) {
-  switch (kind) {
-    case FilterKind::Box: return "box";
-    case FilterKind::Tent: return "tent";
-    case FilterKind::Gaussian: return "gaussian";
-    case FilterKind::Mitchell: return "mitchell";
-  }
-  return "unknown";
-}
+/// The curves of engine/tonemap.h.
+enum class ToneMap { Clamp, Reinhard, Aces };
+/// The dielectric reflectance of shading/dielectric.h; one byte, as the GPU's scene view stores it.
+enum class FresnelMode : unsigned char { Exact, Schlick };
+/// The form-factor methods of radiosity/form_factors.h.
+enum class FormFactorKind { Hemicube, Raycast, Analytic };
+/// The linear solvers of radiosity/solver.h.
+enum class SolverKind { Jacobi, GaussSeidel, Southwell };
 
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
@@ -29,9 +28,9 @@ struct RenderSettings {
   FilterKind filter = FilterKind::Gaussian;
   float filterRadius = 1.5f;  // pixels
   float exposure = 0.0f;      // stops, applied when writing display-referred images
-  std::string toneMap = "clamp";  // clamp | reinhard | aces, for .png/.jpg
+  ToneMap toneMap = ToneMap::Clamp;  // for .png/.jpg
   float ambient = 0.0f;           // whitted: constant ambient radiance times the diffuse reflectance
-  std::string fresnel = "exact";  // whitted: exact | schlick
+  FresnelMode fresnel = FresnelMode::Exact;  // whitted
   float adaptiveThreshold = 0.0f;  // whitted: contrast above which a pixel gets more samples; 0 = off
 };
 
@@ -39,10 +38,10 @@ struct RadiositySettings {
   double maxElementArea = 0.0;   // scene units^2; 0 means "no subdivision by area"
   double maxElementEdge = 0.0;   // scene units; 0 means "no subdivision by edge length"
   double tessellationTolerance = 0.0;  // scene units, facets of curved solids; 0: relative (radiosity/mesher_solids.h)
-  std::string formFactors = "hemicube";  // hemicube | raycast | analytic
+  FormFactorKind formFactors = FormFactorKind::Hemicube;
   int hemicubeResolution = 256;  // pixels along the top face's edge
   int raycastSamples = 16;       // sample pairs per element pair
-  std::string solver = "jacobi";  // jacobi | gauss-seidel | southwell
+  SolverKind solver = SolverKind::Jacobi;
   double tolerance = 1e-4;       // relative residual at which to stop
   int maxIterations = 1000;
   // Adaptive subdivision (radiosity/adaptive.h): after a solve, elements whose

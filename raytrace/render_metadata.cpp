@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "engine/render_checks.h"
-#include "shading/filter_table.h"
+#include "engine/setting_names.h"
 
 namespace penumbra {
 
@@ -29,18 +29,18 @@ ImageMetadata renderMetadata(const Scene& scene, const RenderOptions& options, c
   add("penumbra:max_depth", std::to_string(s.maxDepth));
   add("penumbra:light_samples", std::to_string(s.lightSamples));
   add("penumbra:min_weight", fmt::format("{:g}", s.minWeight));
-  add("penumbra:filter", fmt::format("{} {:g}", filterName(s.filter), s.filterRadius));
+  add("penumbra:filter", fmt::format("{} {:g}", settingName(s.filter), s.filterRadius));
   add("penumbra:fov_y_degrees", fmt::format("{:g}", scene.camera.fovY * 180.0f / kPi));
   add("penumbra:resolution", fmt::format("{}x{}", scene.camera.width, scene.camera.height));
   if (s.integrator == "whitted" || s.integrator == "hybrid") {
-    add("penumbra:fresnel", s.fresnel);
+    add("penumbra:fresnel", std::string(settingName(s.fresnel)));
     add("penumbra:ambient", fmt::format("{:g}", s.ambient));
     add("penumbra:adaptive", fmt::format("{:g}", s.adaptiveThreshold));
   }
   if (options.crop)
     add("penumbra:crop", fmt::format("{},{},{},{}", options.crop->x0, options.crop->y0, options.crop->x1, options.crop->y1));
   add("penumbra:exposure", fmt::format("{:g}", s.exposure));
-  add("penumbra:tone_map", s.toneMap);
+  add("penumbra:tone_map", std::string(settingName(s.toneMap)));
   if (output.partial()) {
     add("penumbra:partial", output.completion == Completion::Cancelled ? "interrupted" : "time limit");
     add("penumbra:samples_done",

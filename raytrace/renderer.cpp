@@ -19,6 +19,7 @@
 
 #include "engine/progress.h"
 #include "engine/render_checks.h"
+#include "engine/setting_names.h"
 #include "raytrace/area_lights.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/film.h"
@@ -113,9 +114,9 @@ namespace {
 
 Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& options) {
   const RenderSettings& settings = options.settings;
-  if (Status s = checkRenderSettings(scene, settings); !s) return Error{s.message()};
+  if (Status s = checkRenderSettings(scene, settings); !s) return s.error();
   if (options.crop)
-    if (Status s = checkCrop(scene.camera, *options.crop); !s) return Error{s.message()};
+    if (Status s = checkCrop(scene.camera, *options.crop); !s) return s.error();
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
   Result<std::unique_ptr<Integrator>> made =
@@ -222,7 +223,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     }
     for (const TileState& tile : tileStates) rejected += tile.buffer.film.rejectedSamples();
     stats.set("render.integrator", std::string(integrator.name()));
-    stats.set("render.filter", std::string(filterName(settings.filter)));
+    stats.set("render.filter", std::string(settingName(settings.filter)));
     stats.set("render.seconds", renderSeconds);
     stats.set("render.spp", std::int64_t(context.samplesPerPixel));
     stats.set("render.passes", std::int64_t(passes.size()));
@@ -250,7 +251,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     out.image = film.takeImage();
     out.image.layers = std::move(layers);
   });
-  if (!failure) return Error{failure.message()};
+  if (!failure) return failure.error();
   return Result<RenderOutput>(std::move(out));
 }
 
