@@ -254,18 +254,17 @@ struct EmitShadowRays {
   ShadowItem* shadows;
   std::uint32_t* counters;
 
-  PN_HOST_DEVICE void emit(std::uint32_t slot, const NodeRecord& n, const Vec3& wi, const Vec3& target,
-                           bool towardsPoint, const Rgb& c) const {
+  PN_HOST_DEVICE void emit(std::uint32_t slot, const NodeRecord& n, const LightContribution& c) const {
     results[slot] = Rgb(0.0f);
-    if (!(maxComponent(c) > 0.0f)) return;
-    const Vec3 origin = offsetRayOrigin(n.p, n.pError, n.ng, wi);
+    if (!worthTracing(c)) return;
+    const Vec3 origin = offsetRayOrigin(n.p, n.pError, n.ng, c.wi);
     const std::uint32_t q = atomicIncrement(&counters[kShadowQueue]);
     ShadowItem& item = shadows[q];
-    item.target = towardsPoint ? target : wi;
-    item.ray = shadowRay(origin, item.target, towardsPoint);
-    item.contribution = c;
+    item.target = c.target;
+    item.ray = shadowRay(origin, item.target, c.towardsPoint);
+    item.contribution = c.contribution;
     item.slot = slot;
-    item.towardsPoint = towardsPoint ? 1u : 0u;
+    item.towardsPoint = c.towardsPoint ? 1u : 0u;
   }
 
   PN_HOST_DEVICE void operator()(std::uint32_t i) const {
@@ -278,51 +277,22 @@ struct EmitShadowRays {
     }
     Material m = scene.materials[n.material];
     m.diffuse = n.diffuse;
-    for (std::uint32_t k = 0; k < scene.pointCount; ++k, ++slot) {
-      const PointLight& light = scene.points[k];
-      const Vec3 toLight = light.position - n.p;
-      const float d2 = glm::dot(toLight, toLight);
-      const Vec3 wi = toLight / std::sqrt(d2);
-      emit(slot, n, wi, light.position, true, reflectedLight(m, n, wi) * light.intensity / d2);
-    }
-    for (std::uint32_t k = 0; k < scene.spotCount; ++k, ++slot) {
-      const SpotLight& light = scene.spots[k];
-      const Vec3 toLight = light.position - n.p;
-      const float d2 = glm::dot(toLight, toLight);
-      const Vec3 wi = toLight / std::sqrt(d2);
-      const float falloff = spotFalloffWf(light, glm::dot(light.direction, -wi));
-      emit(slot, n, wi, light.position, true,
-           falloff > 0.0f ? reflectedLight(m, n, wi) * light.intensity * (falloff / d2) : Rgb(0.0f));
-    }
-    for (std::uint32_t k = 0; k < scene.directionalCount; ++k, ++slot) {
-      const DirectionalLight& light = scene.directionals[k];
-      emit(slot, n, -light.direction, Vec3(0.0f), false, reflectedLight(m, n, -light.direction) * light.irradiance);
-    }
+    const auto reflected = [&](const Vec3& wi) { return reflectedLight(m, n, wi); };
+    for (std::uint32_t k = 0; k < scene.lights.count(); ++k, ++slot)
+      emit(slot, n, sampleDeltaLight(scene.lights, k, n.p, reflected));
     const std::uint32_t samples = scene.areaSamples();
     if (samples == 0) return;
     Pcg32 rng = paths[n.path].rng;
     rng.advance(std::uint64_t(scene.drawsPerShadedPoint()) * n.rank);
-    const float perSample = 1.0f / float(samples);
+    const auto sampleArea = [this](const Vec3& p, float uSelect, Vec2 uPoint, AreaLightSample& out) {
+      return sampleAreaLight(scene, p, uSelect, uPoint, out);
+    };
     for (std::uint32_t k = 0; k < samples; ++k, ++slot) {
       const float uSelect = rng.nextFloat();
       const float ux = rng.nextFloat();
       const float uy = rng.nextFloat();
-      AreaLightSample ls;
-      if (!sampleAreaLight(scene, n.p, uSelect, Vec2(ux, uy), ls)) {
-        results[slot] = Rgb(0.0f);
-        continue;
-      }
-      const Vec3 wi = glm::normalize(ls.p - n.p);
-      emit(slot, n, wi, ls.p, true, reflectedLight(m, n, wi) * ls.radiance * (perSample / ls.pdf));
+      emit(slot, n, sampleAreaLightSlot(sampleArea, n.p, uSelect, Vec2(ux, uy), int(samples), reflected));
     }
-  }
-
-  /// raytrace/direct_lighting.cpp's spotFalloff (defined in a .cpp there).
-  PN_HOST_DEVICE static float spotFalloffWf(const SpotLight& spot, float cosTheta) {
-    if (cosTheta >= spot.cosFalloffStart) return 1.0f;
-    if (cosTheta <= spot.cosCutoff) return 0.0f;
-    const float t = (cosTheta - spot.cosCutoff) / (spot.cosFalloffStart - spot.cosCutoff);
-    return t * t * (3.0f - 2.0f * t);
   }
 };
 

@@ -31,6 +31,7 @@
 #include "shading/area_light_sampling.h"
 #include "shading/dielectric.h"
 #include "shading/filter_table.h"
+#include "shading/light_sampling.h"
 #include "shading/whitted_tree.h"
 
 namespace penumbra::cuda {
@@ -70,10 +71,7 @@ struct SceneView {
   const WfShape* shapes = nullptr;
   std::uint32_t shapeCount = 0;
   const Material* materials = nullptr;
-  const PointLight* points = nullptr;
-  const SpotLight* spots = nullptr;
-  const DirectionalLight* directionals = nullptr;
-  std::uint32_t pointCount = 0, spotCount = 0, directionalCount = 0;
+  DeltaLightView lights;
   const AreaEmitter* emitters = nullptr;
   const float* emitterCdf = nullptr;  // emitterCount + 1
   std::uint32_t emitterCount = 0;
@@ -93,7 +91,7 @@ struct SceneView {
 
   /// Shadow-ray slots of one shaded point: one per delta light, one per area-light sample.
   PN_HOST_DEVICE std::uint32_t shadowSlots() const {
-    return pointCount + spotCount + directionalCount + areaSamples();
+    return lights.count() + areaSamples();
   }
   PN_HOST_DEVICE std::uint32_t areaSamples() const {
     return emitterCount > 0 && lightSamples > 0 ? std::uint32_t(lightSamples) : 0u;

@@ -40,10 +40,6 @@ Result<std::unique_ptr<EmbreeCsg>> makeEmbreeCsg(const Scene& scene, const Bound
   for (const CsgTree& tree : scene.csgs) {
     Result<CsgSolid> solid = compileCsg(tree);
     if (!solid) return solid.error();  // the message names the tree
-    for (const CsgLeaf& leaf : solid->leaves)
-      if (leaf.material >= scene.materials.size())
-        return Error{"CSG object \"" + tree.name + "\" names material " + std::to_string(leaf.material) + " of " +
-                     std::to_string(scene.materials.size())};
     Bounds3 box = solid->bounds;
     if (!isFinite(box.lower) || !isFinite(box.upper)) box = box.intersect(unboundedStandIn);
     // An empty solid (an intersection of disjoint parts) still needs a valid

@@ -13,6 +13,7 @@
 #include <new>
 
 #include "engine/polygon_triangulate.h"
+#include "engine/scene_references.h"
 #include "raytrace/embree_csg.h"
 #include "raytrace/embree_shapes.h"
 
@@ -86,6 +87,7 @@ Status EmbreeScene::buildAll() {
   top_ = rtcNewScene(device_);
   if (Status s = checkDevice("creating the scene"); !s) return s;
 
+  if (Status s = checkSceneReferences(*scene_); !s) return s;
   if (Status s = addMeshes(); !s) return s;
   if (Status s = addPolygons(); !s) return s;
   if (Status s = addShapes(); !s) return s;
@@ -102,16 +104,10 @@ Status EmbreeScene::addMeshes() {
   std::vector<std::uint32_t> firstUse(meshCount, 0);
   for (std::size_t i = 0; i < scene.meshInstances.size(); ++i) {
     const MeshInstance& mi = scene.meshInstances[i];
-    if (mi.mesh >= meshCount)
-      return Error{"mesh instance \"" + mi.name + "\" names mesh " + std::to_string(mi.mesh) + " of " +
-                   std::to_string(meshCount)};
-    if (mi.material >= scene.materials.size())
-      return Error{"mesh instance \"" + mi.name + "\" names material " + std::to_string(mi.material) + " of " +
-                   std::to_string(scene.materials.size())};
     if (uses[mi.mesh]++ == 0) firstUse[mi.mesh] = std::uint32_t(i);
   }
 
-  // Per mesh: check the arrays Embree will read, and wrap them (not copy) in a geometry.
+  // Per mesh: wrap the arrays Embree will read (not copy them) in a geometry.
   std::vector<bool> direct(meshCount, false);
   meshScenes_.assign(meshCount, nullptr);
   auto makeGeometry = [&](std::size_t m) -> RTCGeometry {
@@ -140,30 +136,6 @@ Status EmbreeScene::addMeshes() {
   for (std::size_t m = 0; m < meshCount; ++m) {
     const TriangleMesh& mesh = scene.meshes[m];
     if (uses[m] == 0 || mesh.triangleCount() == 0) continue;
-    if (mesh.indices.size() % 3 != 0)
-      return Error{meshName(mesh, m) + " has " + std::to_string(mesh.indices.size()) +
-                   " indices; a triangle mesh needs a multiple of three"};
-    const std::uint32_t vertexCount = std::uint32_t(mesh.vertexCount());
-    for (std::uint32_t index : mesh.indices)
-      if (index >= vertexCount)
-        return Error{meshName(mesh, m) + " has a vertex index " + std::to_string(index) + " but only " +
-                     std::to_string(vertexCount) + " vertices"};
-    if (!mesh.faceMaterials.empty()) {
-      if (mesh.faceMaterials.size() != mesh.triangleCount())
-        return Error{meshName(mesh, m) + " has " + std::to_string(mesh.faceMaterials.size()) +
-                     " face materials for " + std::to_string(mesh.triangleCount()) + " triangles"};
-      for (std::uint32_t id : mesh.faceMaterials)
-        if (id >= scene.materials.size())
-          return Error{meshName(mesh, m) + " names material " + std::to_string(id) + " of " +
-                       std::to_string(scene.materials.size())};
-    }
-    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
-      return Error{meshName(mesh, m) + " has " + std::to_string(mesh.normals.size()) + " normals for " +
-                   std::to_string(mesh.positions.size()) + " vertices"};
-    if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())
-      return Error{meshName(mesh, m) + " has " + std::to_string(mesh.uvs.size()) + " uvs for " +
-                   std::to_string(mesh.positions.size()) + " vertices"};
-
     sharedBytes_ += mesh.positions.size() * sizeof(Vec3) + mesh.indices.size() * sizeof(std::uint32_t);
     uniqueTriangles_ += mesh.triangleCount();
     // One identity instance: the triangles go straight into the top level,
@@ -210,9 +182,6 @@ Status EmbreeScene::addPolygons() {
   std::size_t skipped = 0;
   for (std::size_t k = 0; k < scene.polygons.size(); ++k) {
     const Polygon& polygon = scene.polygons[k];
-    if (polygon.material >= scene.materials.size())
-      return Error{"polygon \"" + polygon.name + "\" names material " + std::to_string(polygon.material) + " of " +
-                   std::to_string(scene.materials.size())};
     polygonFirstTriangle_.push_back(std::uint32_t(polygonOfTriangle_.size()));
     polygonNormals_.push_back(polygon.vertices.size() >= 3 ? polygon.normal() : Vec3(0.0f));
     if (polygon.vertices.size() < 3 || !isFinite(polygonNormals_.back())) {

@@ -90,9 +90,6 @@ Status EmbreeScene::addShapes() {
   ShapeGeometry& g = *shapes_;
   for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
     const ShapeInstance& s = scene.shapes[i];
-    if (s.material >= scene.materials.size())
-      return Error{"shape \"" + s.name + "\" names material " + std::to_string(s.material) + " of " +
-                   std::to_string(scene.materials.size())};
     if (native && world[i].radius > 0.0f) {
       g.nativeSpheres.push_back(world[i]);
       g.nativeShape.push_back(std::uint32_t(i));

@@ -26,6 +26,7 @@
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"
 #include "shading/dielectric.h"
+#include "shading/light_sampling.h"
 #include "shading/media_stack.h"
 #include "shading/phong.h"
 
@@ -33,7 +34,6 @@ namespace penumbra {
 
 namespace {
 
-constexpr float kShadowEpsilon = 1e-4f;
 /// Bounces before Russian roulette may end a path.
 constexpr int kRouletteStart = 3;
 
@@ -47,18 +47,10 @@ std::uint64_t emitterKey(SurfaceKind kind, std::uint32_t object, std::uint32_t p
   return (std::uint64_t(kind) << 62) | (std::uint64_t(object) << 32) | primitive;
 }
 
-/// An orthonormal frame around unit n (Duff et al. 2017).
-void frameAround(const Vec3& n, Vec3& t, Vec3& b) {
-  const float sign = std::copysign(1.0f, n.z);
-  const float a = -1.0f / (sign + n.z);
-  const float c = n.x * n.y * a;
-  t = Vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
-  b = Vec3(c, sign + n.y * n.y * a, -n.y);
-}
-
+/// The direction `local` (z-up) around unit n.
 Vec3 toWorld(const Vec3& local, const Vec3& n) {
   Vec3 t, b;
-  frameAround(n, t, b);
+  orthonormalBasis(n, t, b);
   return local.x * t + local.y * b + local.z * n;
 }
 
@@ -226,7 +218,7 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
         const float pdfLight = select / e.area * d2 / cosLight;
         const Vec3 origin = offsetRayOrigin(h.p, h.pError, h.ng, wi);
         ++rays.shadow;
-        if (!embree.occluded(Ray{origin, 0.0f, p - origin, 1.0f - kShadowEpsilon})) {
+        if (!embree.occluded(shadowRay(origin, p, true))) {
           const Rgb f = phongBrdf(local, n, wo, wi);
           radiance += beta * f * e.radiance * (cosSurface / pdfLight * powerHeuristic(1, pdfLight, 1, smoothPdf(wi)));
         }

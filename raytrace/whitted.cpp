@@ -36,14 +36,12 @@
 #include <new>
 
 #include "engine/rng.h"
-#include "raytrace/area_lights.h"
 #include "raytrace/camera_sample.h"
 #include "raytrace/direct_lighting.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"
 #include "shading/dielectric.h"
 #include "shading/media_stack.h"
-#include "shading/phong.h"
 #include "shading/whitted_tree.h"
 
 namespace penumbra {
@@ -298,90 +296,16 @@ void WhittedIntegrator::shadeStep(const RenderContext& context, const TreeNode* 
   }
 }
 
-/// f cos(theta) for light arriving along wi; zero from below either normal.
-Rgb reflected(const ShadingPoint& sp, const Vec3& wi) { return reflectedLight(*sp.material, sp.n, sp.ng, sp.wo, wi); }
-
 void WhittedIntegrator::localLight16(const RenderContext& context, const ShadingPoint* points, const bool* active,
                                      Pcg32* rngs, Rgb* sums, RayCounters& rays) const {
   for (int i = 0; i < kPacketWidth; ++i) sums[i] = Rgb(0.0f);
   if (!std::any_of(active, active + kPacketWidth, [](bool a) { return a; })) return;
-  Ray shadow[kPacketWidth];
-  bool trace[kPacketWidth];
-  Rgb contribution[kPacketWidth];
-  Vec3 target[kPacketWidth];
-  bool towardsPoint = true;
-  auto clear = [&] { std::fill(trace, trace + kPacketWidth, false); };
-  auto set = [&](int i, const Vec3& wi, const Vec3& to, bool point, const Rgb& c) {
-    if (maxComponent(c) <= 0.0f) return;
-    const Vec3 origin = offsetRayOrigin(points[i].p, points[i].pError, points[i].ng, wi);
-    target[i] = point ? to : wi;
-    towardsPoint = point;
-    shadow[i] = shadowRay(origin, target[i], point);
-    contribution[i] = c;
-    trace[i] = true;
-  };
-  auto resolve = [&] {
-    int count = 0;
-    for (bool t : trace) count += t ? 1 : 0;
-    if (count == 0) return;
-    bool blocked[kPacketWidth];
-    context.embree->occluded16(shadow, trace, blocked);
-    rays.shadow += std::uint64_t(count);
-    for (int i = 0; i < kPacketWidth; ++i) {
-      if (!trace[i]) continue;
-      if (!blocked[i]) sums[i] += contribution[i];
-      else if (anyTransmissive_)
-        sums[i] += contribution[i] * crossings(context, shadow[i].origin, target[i], towardsPoint, rays);
-    }
-  };
-  const Lights& lights = context.scene->lights;
-  for (const PointLight& light : lights.points) {
-    clear();
-    for (int i = 0; i < kPacketWidth; ++i) {
-      if (!active[i]) continue;
-      const Vec3 toLight = light.position - points[i].p;
-      const float d2 = glm::dot(toLight, toLight);
-      const Vec3 wi = toLight / std::sqrt(d2);
-      set(i, wi, light.position, true, reflected(points[i], wi) * light.intensity / d2);
-    }
-    resolve();
-  }
-  for (const SpotLight& light : lights.spots) {
-    clear();
-    for (int i = 0; i < kPacketWidth; ++i) {
-      if (!active[i]) continue;
-      const Vec3 toLight = light.position - points[i].p;
-      const float d2 = glm::dot(toLight, toLight);
-      const Vec3 wi = toLight / std::sqrt(d2);
-      const float falloff = spotFalloff(light, glm::dot(light.direction, -wi));
-      if (falloff > 0.0f) set(i, wi, light.position, true, reflected(points[i], wi) * light.intensity * (falloff / d2));
-    }
-    resolve();
-  }
-  for (const DirectionalLight& light : lights.directionals) {
-    clear();
-    for (int i = 0; i < kPacketWidth; ++i)
-      if (active[i]) set(i, -light.direction, Vec3(0.0f), false, reflected(points[i], -light.direction) * light.irradiance);
-    resolve();
-  }
-  const AreaLights& areaLights = *context.areaLights;
-  const int samples = context.settings.lightSamples;
-  if (areaLights.empty() || samples <= 0) return;
-  const float perSample = 1.0f / float(samples);
-  for (int k = 0; k < samples; ++k) {
-    clear();
-    for (int i = 0; i < kPacketWidth; ++i) {
-      if (!active[i]) continue;
-      const float uSelect = rngs[i].nextFloat();
-      const float ux = rngs[i].nextFloat();
-      const float uy = rngs[i].nextFloat();
-      AreaLightSample ls;
-      if (!areaLights.sample(points[i].p, uSelect, Vec2(ux, uy), ls)) continue;
-      const Vec3 wi = glm::normalize(ls.p - points[i].p);
-      set(i, wi, ls.p, true, reflected(points[i], wi) * ls.radiance * (perSample / ls.pdf));
-    }
-    resolve();
-  }
+  BlockedShadowLight throughGlass;
+  if (anyTransmissive_)
+    throughGlass = [&](const Ray& shadow, const Vec3& target, bool towardsPoint) {
+      return crossings(context, shadow.origin, target, towardsPoint, rays);
+    };
+  addDirectLighting16(context, points, active, rngs, sums, rays, throughGlass);
 }
 
 Rgb WhittedIntegrator::crossings(const RenderContext& context, Vec3 origin, const Vec3& target, bool towardsPoint,

@@ -21,4 +21,13 @@ PN_HOST_DEVICE inline Rgb phongBrdf(const Material& m, const Vec3& n, const Vec3
   return f;
 }
 
+/// f cos(theta) for light arriving along wi at a point with normals n
+/// (shading) and ng (geometric) on the viewer's side; zero from below either.
+PN_HOST_DEVICE inline Rgb reflectedLight(const Material& m, const Vec3& n, const Vec3& ng, const Vec3& wo,
+                                         const Vec3& wi) {
+  const float cosShading = glm::dot(n, wi);
+  if (cosShading <= 0.0f || glm::dot(ng, wi) <= 0.0f) return Rgb(0.0f);
+  return phongBrdf(m, n, wo, wi) * cosShading;
+}
+
 }  // namespace penumbra

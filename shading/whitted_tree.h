@@ -16,6 +16,7 @@
 #include "engine/ray.h"
 #include "shading/dielectric.h"
 #include "shading/media_stack.h"
+#include "shading/light_sampling.h"
 #include "shading/phong.h"
 
 namespace penumbra {
@@ -24,8 +25,6 @@ namespace penumbra {
 inline constexpr int kWhittedAdaptiveRounds = 4;
 /// The deepest tree either walker holds; deeper max_depth settings are clamped to it.
 inline constexpr int kWhittedMaxTreeDepth = 62;
-/// Shadow rays towards a point stop this fraction short of it (as in direct_lighting.cpp).
-inline constexpr float kShadowRayEpsilon = 1e-4f;
 /// Surfaces a transparent shadow ray crosses before it gives up and counts as blocked.
 inline constexpr int kMaxShadowCrossings = 16;
 
@@ -41,22 +40,6 @@ struct TreeSurface {
 /// Beer-Lambert transmittance over `distance` through absorption sigma.
 PN_HOST_DEVICE inline Rgb beerLambert(const Rgb& sigma, float distance) {
   return Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
-}
-
-/// The shadow ray from origin towards a point (target, stopping
-/// kShadowRayEpsilon short of it) or along a direction to a distant light (target).
-PN_HOST_DEVICE inline Ray shadowRay(const Vec3& origin, const Vec3& target, bool towardsPoint) {
-  return towardsPoint ? Ray{origin, 0.0f, target - origin, 1.0f - kShadowRayEpsilon}
-                      : Ray{origin, 0.0f, target, kInfinity};
-}
-
-/// f cos(theta) for light arriving along wi at a point with normals n
-/// (shading) and ng (geometric) on the viewer's side; zero from below either.
-PN_HOST_DEVICE inline Rgb reflectedLight(const Material& m, const Vec3& n, const Vec3& ng, const Vec3& wo,
-                                         const Vec3& wi) {
-  const float cosShading = glm::dot(n, wi);
-  if (cosShading <= 0.0f || glm::dot(ng, wi) <= 0.0f) return Rgb(0.0f);
-  return phongBrdf(m, n, wo, wi) * cosShading;
 }
 
 /// The children of a hit of a ray travelling along `direction` with

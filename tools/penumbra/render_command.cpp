@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "cuda/wavefront.h"
 #include "engine/atomic_file.h"
@@ -140,6 +142,10 @@ int runRender(const RenderArgs& a, bool verbose) {
     // CUDA or a scene it does not render yet is one message naming --device cpu.
     cuda::GpuRenderOptions gpu;
     gpu.gpus = a.gpus;
+    // The same stages in loops on this CPU: how a machine without a GPU
+    // checks the GPU renderer's images (tools/render_matrix.sh).
+    if (const char* backend = std::getenv("PENUMBRA_GPU_BACKEND"); backend && std::string_view(backend) == "host")
+      gpu.backend = cuda::GpuBackend::Host;
     Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(scene, options.settings, gpu);
     if (!rendered) return reportError(rendered.error().message);
     out.image = std::move(rendered.value().image);
