@@ -4,14 +4,11 @@
 # and are built either way, so that CPU-only builds validate the GPU layout.
 set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_wide.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_wide_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device_selection.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/exact_reference.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/hit_compare.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_reference.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda_wide.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ray_sets.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
@@ -20,7 +17,6 @@ file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 if(PENUMBRA_HAVE_CUDA)
   file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda\\.cpp$")
-  list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda_wide\\.cpp$")
   add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
@@ -31,7 +27,6 @@ if(PENUMBRA_HAVE_CUDA)
   # contraction on, some hard rays hit another triangle than the same
   # traversal on the host (bench/gpu.md, the first run).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu ${CMAKE_CURRENT_SOURCE_DIR}/traverse.cu
-                              ${CMAKE_CURRENT_SOURCE_DIR}/traverse_wide.cu
                               ${CMAKE_CURRENT_SOURCE_DIR}/wavefront.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
   target_compile_definitions(penumbra_cuda PUBLIC PENUMBRA_HAVE_CUDA=1)
   # GLM's defaulted constructors carry __host__ __device__, which nvcc reports (20012) and ignores.

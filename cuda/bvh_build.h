@@ -10,9 +10,9 @@
 // 8-wide compressed node (CWBVH) moves fewer bytes per ray, but needs
 // quantised boxes, child ordering by octant and a more register-hungry
 // loop; the 2-wide node is the simplest layout whose traversal is known to
-// be near the memory ceiling on GPUs without RT cores. The 8-wide layout
-// (cuda/bvh_wide.h) was measured slower on Hopper (bench/gpu.md), so this
-// one is the default.
+// be near the memory ceiling on GPUs without RT cores. An 8-wide compressed
+// layout was measured slower on Hopper (bench/gpu.md) and removed; git
+// history keeps it.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -1,8 +1,8 @@
 #pragma once
-// One batch of rays resident on the device for a node layout's kernels
-// (cuda/trace_kernels.cuh): upload, launch by TraceScheduling, answers back,
-// and the timed launches. traverse.cu (2-wide) and traverse_wide.cu (8-wide)
-// are each this over their Layout. Device code: include from .cu files only.
+// One batch of rays resident on the device for the kernels of
+// cuda/trace_kernels.cuh: upload, launch by TraceScheduling, answers back,
+// and the timed launches, for traverse.cu. Device code: include from .cu
+// files only.
 #include <algorithm>
 #include <limits>
 #include <vector>
@@ -18,25 +18,17 @@ namespace {
 
 constexpr int kHighOccupancyBlocks = 10;  // per multiprocessor: see persistentTraceKernel
 
-template <class Layout>
 struct TraceBatch {
-  using Node = typename Layout::Node;
-  /// The persistent kernels compiled with FMA contraction, where a layout has them (else null: an Error).
-  using ContractedLaunch = Status (*)(TraceQuery, const Node*, const GpuTriangle*, const Ray*, int count, GpuHit*,
-                                      std::uint8_t*, int* counter, int blocks);
-
-  DeviceBuffer<Node> nodes;
+  DeviceBuffer<GpuBvhNode> nodes;
   DeviceBuffer<GpuTriangle> triangles;
   DeviceBuffer<Ray> rays;
   DeviceBuffer<GpuHit> hits;
   DeviceBuffer<std::uint8_t> occluded;
   DeviceBuffer<int> counter;
-  ContractedLaunch contracted = nullptr;
   int persistentBlocks = 0;
   int highOccupancyBlocks = 0;
 
-  template <class Bvh>
-  Status prepare(const Bvh& bvh, const std::vector<Ray>& hostRays, TraceQuery query) {
+  Status prepare(const GpuBvh& bvh, const std::vector<Ray>& hostRays, TraceQuery query) {
     if (Status s = nodes.upload(bvh.nodes); !s) return s;
     if (Status s = triangles.upload(bvh.triangles); !s) return s;
     if (Status s = rays.upload(hostRays); !s) return s;
@@ -50,15 +42,15 @@ struct TraceBatch {
     CUDA_CHECK(cudaGetDevice(&device));
     CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
     if (query == TraceQuery::Closest) {
-      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<Layout, false>,
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<false>,
                                                                kThreadsPerBlock, 0));
       CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-          &cappedPerSm, persistentTraceKernel<Layout, false, false, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
+          &cappedPerSm, persistentTraceKernel<false, false, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
     } else {
-      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<Layout, true>,
+      CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>,
                                                                kThreadsPerBlock, 0));
       CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
-          &cappedPerSm, persistentTraceKernel<Layout, true, false, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
+          &cappedPerSm, persistentTraceKernel<true, false, kHighOccupancyBlocks>, kThreadsPerBlock, 0));
     }
     persistentBlocks = std::max(1, sms * perSm);
     highOccupancyBlocks = std::max(1, sms * cappedPerSm);
@@ -74,8 +66,8 @@ struct TraceBatch {
     std::uint8_t* const anyOut = any ? occluded.data() : nullptr;
     const int gridBlocks = (count + kThreadsPerBlock - 1) / kThreadsPerBlock;
     if (scheduling == TraceScheduling::OneRayPerThread) {
-      if (any) traceKernel<Layout, true><<<gridBlocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut);
-      else traceKernel<Layout, false><<<gridBlocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut);
+      if (any) traceKernel<true><<<gridBlocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut);
+      else traceKernel<false><<<gridBlocks, kThreadsPerBlock>>>(nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut);
       CUDA_CHECK_LAUNCH(traceKernel);
       return {};
     }
@@ -88,21 +80,17 @@ struct TraceBatch {
                                            counter.data());
     };
     switch (scheduling) {
-      case TraceScheduling::PersistentWithContraction:
-        if (!contracted) return Error{"this node layout's kernels are built without FMA contraction only"};
-        return contracted(query, nodes.data(), triangles.data(), rays.data(), count, closestOut, anyOut,
-                          counter.data(), blocks);
       case TraceScheduling::PersistentSpeculative:
-        if (any) args(persistentTraceKernel<Layout, true, true>);
-        else args(persistentTraceKernel<Layout, false>);
+        if (any) args(persistentTraceKernel<true, true>);
+        else args(persistentTraceKernel<false>);
         break;
       case TraceScheduling::PersistentHighOccupancy:
-        if (any) args(persistentTraceKernel<Layout, true, false, kHighOccupancyBlocks>);
-        else args(persistentTraceKernel<Layout, false, false, kHighOccupancyBlocks>);
+        if (any) args(persistentTraceKernel<true, false, kHighOccupancyBlocks>);
+        else args(persistentTraceKernel<false, false, kHighOccupancyBlocks>);
         break;
       default:
-        if (any) args(persistentTraceKernel<Layout, true>);
-        else args(persistentTraceKernel<Layout, false>);
+        if (any) args(persistentTraceKernel<true>);
+        else args(persistentTraceKernel<false>);
         break;
     }
     CUDA_CHECK_LAUNCH(persistentTraceKernel);
@@ -126,16 +114,14 @@ Status poison(DeviceBuffer<T>& buffer) {
 }
 
 /// Closest hits (AnyHit false, as GpuHit) or occlusion (as uint8) of `rays` through `bvh`.
-template <class Layout, bool AnyHit, class Bvh>
-auto traceWith(const Bvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling,
-               typename TraceBatch<Layout>::ContractedLaunch contracted = nullptr)
+template <bool AnyHit>
+auto traceWith(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling)
     -> Result<std::vector<std::conditional_t<AnyHit, std::uint8_t, GpuHit>>> {
   using Answer = std::conditional_t<AnyHit, std::uint8_t, GpuHit>;
   constexpr TraceQuery query = AnyHit ? TraceQuery::Any : TraceQuery::Closest;
   if (rays.empty()) return std::vector<Answer>{};
   if (Status s = checkTraceInputs(rays); !s) return Error{s.message()};
-  TraceBatch<Layout> batch;
-  batch.contracted = contracted;
+  TraceBatch batch;
   if (Status s = batch.prepare(bvh, rays, query); !s) return Error{s.message()};
   DeviceBuffer<Answer>& out = [&]() -> DeviceBuffer<Answer>& {
     if constexpr (AnyHit) return batch.occluded;
@@ -149,14 +135,11 @@ auto traceWith(const Bvh& bvh, const std::vector<Ray>& rays, TraceScheduling sch
 }
 
 /// The kernel alone (no transfers): warm-up launches, then the median of `repeats`, by CUDA events.
-template <class Layout, class Bvh>
-Result<TraceTiming> timeTraceWith(const Bvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
-                                  const TraceBenchOptions& options,
-                                  typename TraceBatch<Layout>::ContractedLaunch contracted = nullptr) {
+inline Result<TraceTiming> timeTraceWith(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
+                                         const TraceBenchOptions& options) {
   if (rays.empty()) return Error{"timeTrace: no rays"};
   if (Status s = checkTraceInputs(rays); !s) return Error{s.message()};
-  TraceBatch<Layout> batch;
-  batch.contracted = contracted;
+  TraceBatch batch;
   if (Status s = batch.prepare(bvh, rays, query); !s) return Error{s.message()};
   for (int i = 0; i < options.warmup; ++i)
     if (Status s = batch.launch(query, options.scheduling); !s) return Error{s.message()};

@@ -1,17 +1,8 @@
 #pragma once
-// The traversal kernels' thread scheduling, for the .cu files that launch
-// them (traverse.cu and traverse_wide.cu for the two node layouts, and
-// traverse_contracted.cu, which compiles the binary ones again with FMA
-// contraction for measuring). Device code: include from .cu files only.
-// Internal linkage, so that each file's kernels are its own even where they
-// are compiled with other flags.
-//
-// A Layout names its node type and its traversal:
-//   struct Layout {
-//     using Node = ...;
-//     template <bool AnyHit, bool Speculative>
-//     __device__ static bool traverse(const Node*, const GpuTriangle*, const Ray&, GpuHit&);
-//   };
+// The traversal kernels' thread scheduling, for traverse.cu, which launches
+// them; cuda/bvh_traverse.h does the work per ray. Device code: include from
+// .cu files only. Internal linkage, so that the kernels are the including
+// file's own, compiled with its flags (--fmad=false, cuda/CMakeLists.txt).
 #include <cstdint>
 
 #include "cuda/bvh_traverse.h"
@@ -21,15 +12,6 @@ namespace {
 
 constexpr int kThreadsPerBlock = 128;
 constexpr int kWarpSize = 32;
-
-/// The 2-wide layout of cuda/bvh_build.h.
-struct BinaryLayout {
-  using Node = GpuBvhNode;
-  template <bool AnyHit, bool Speculative>
-  __device__ static bool traverse(const Node* nodes, const GpuTriangle* triangles, const Ray& ray, GpuHit& hit) {
-    return traverseBvh<AnyHit, false, Speculative>(nodes, triangles, ray, hit);
-  }
-};
 
 /// Ray is 32 bytes at a 32-byte stride from a cudaMalloc base: two 16-byte loads.
 __device__ inline Ray loadRay(const Ray* rays, int i) {
@@ -43,11 +25,11 @@ __device__ inline Ray loadRay(const Ray* rays, int i) {
   return r;
 }
 
-template <class Layout, bool AnyHit, bool Speculative = false>
-__device__ inline void traceOne(const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays,
+template <bool AnyHit, bool Speculative = false>
+__device__ inline void traceOne(const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays,
                                 int i, GpuHit* hits, std::uint8_t* occluded) {
   GpuHit hit;
-  const bool found = Layout::template traverse<AnyHit, Speculative>(nodes, triangles, loadRay(rays, i), hit);
+  const bool found = traverseBvh<AnyHit, false, Speculative>(nodes, triangles, loadRay(rays, i), hit);
   if constexpr (AnyHit) {
     occluded[i] = found ? 1 : 0;
   } else {
@@ -60,26 +42,25 @@ __device__ inline void traceOne(const typename Layout::Node* nodes, const GpuTri
   }
 }
 
-template <class Layout, bool AnyHit>
-__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const typename Layout::Node* nodes,
+template <bool AnyHit>
+__global__ void __launch_bounds__(kThreadsPerBlock) traceKernel(const GpuBvhNode* nodes,
                                                                const GpuTriangle* triangles, const Ray* rays,
                                                                int count, GpuHit* hits, std::uint8_t* occluded) {
   const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
-  if (i < count) traceOne<Layout, AnyHit>(nodes, triangles, rays, i, hits, occluded);
+  if (i < count) traceOne<AnyHit>(nodes, triangles, rays, i, hits, occluded);
 }
 
 /// ptxas caps the registers so that MinBlocksPerSm blocks fit on one
 /// multiprocessor. 8 (the default): at most 64 registers, 50% occupancy, which
-/// the 2-wide kernels reach without spills (59-60 registers; uncapped, ptxas
-/// spends 70 on the closest-hit kernel for nothing) and the 8-wide ones with 4
-/// bytes. 10: at most 48 registers, 62.5% occupancy, more warps to hide the
-/// dependent node loads' latency, paid for in spills
+/// the kernels reach without spills (uncapped, ptxas spends more on the
+/// closest-hit kernel for nothing). 10: at most 48 registers, 62.5% occupancy,
+/// more warps to hide the dependent node loads' latency, paid for in spills
 /// (TraceScheduling::PersistentHighOccupancy; measured slower on Hopper, bench/gpu.md).
 inline constexpr int kDefaultBlocksPerSm = 8;
 
-template <class Layout, bool AnyHit, bool Speculative = false, int MinBlocksPerSm = kDefaultBlocksPerSm>
+template <bool AnyHit, bool Speculative = false, int MinBlocksPerSm = kDefaultBlocksPerSm>
 __global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTraceKernel(
-    const typename Layout::Node* nodes, const GpuTriangle* triangles, const Ray* rays, int count, GpuHit* hits,
+    const GpuBvhNode* nodes, const GpuTriangle* triangles, const Ray* rays, int count, GpuHit* hits,
     std::uint8_t* occluded, int* nextRay) {
   const int lane = int(threadIdx.x) & (kWarpSize - 1);
   for (;;) {
@@ -88,7 +69,7 @@ __global__ void __launch_bounds__(kThreadsPerBlock, MinBlocksPerSm) persistentTr
     base = __shfl_sync(0xFFFFFFFFu, base, 0);
     if (base >= count) return;
     const int i = base + lane;
-    if (i < count) traceOne<Layout, AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
+    if (i < count) traceOne<AnyHit, Speculative>(nodes, triangles, rays, i, hits, occluded);
   }
 }
 

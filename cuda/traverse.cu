@@ -9,32 +9,28 @@
 #include "cuda/device.h"
 #include "cuda/device_buffer.h"
 #include "cuda/trace_batch.cuh"
-#include "cuda/traverse_contracted.h"
 
 namespace penumbra::cuda {
 
 namespace {
 
-using kernels::BinaryLayout;
 using kernels::kThreadsPerBlock;
 using kernels::kWarpSize;
 using kernels::persistentTraceKernel;
 
-constexpr kernels::TraceBatch<BinaryLayout>::ContractedLaunch kContracted = launchContractedPersistent;
-
 }  // namespace
 
 Result<std::vector<GpuHit>> traceClosest(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling) {
-  return kernels::traceWith<BinaryLayout, false>(bvh, rays, scheduling, kContracted);
+  return kernels::traceWith<false>(bvh, rays, scheduling);
 }
 
 Result<std::vector<std::uint8_t>> traceAny(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceScheduling scheduling) {
-  return kernels::traceWith<BinaryLayout, true>(bvh, rays, scheduling, kContracted);
+  return kernels::traceWith<true>(bvh, rays, scheduling);
 }
 
 Result<TraceTiming> timeTrace(const GpuBvh& bvh, const std::vector<Ray>& rays, TraceQuery query,
                               const TraceBenchOptions& options) {
-  return kernels::timeTraceWith<BinaryLayout>(bvh, rays, query, options, kContracted);
+  return kernels::timeTraceWith(bvh, rays, query, options);
 }
 
 struct OcclusionTracer::Impl {
@@ -74,7 +70,7 @@ Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh& b
   CUDA_CHECK(cudaEventCreate(&impl->stop));
   int sms = 0, perSm = 0;
   CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
-  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<BinaryLayout, true>, kThreadsPerBlock, 0));
+  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>, kThreadsPerBlock, 0));
   impl->persistentBlocks = std::max(1, sms * perSm);
   return std::unique_ptr<OcclusionTracer>(new OcclusionTracer(std::move(impl)));
 }
@@ -95,9 +91,9 @@ Status OcclusionTracer::traceAny(std::span<const Ray> batch, std::vector<std::ui
   const int count = int(batch.size());
   const int blocks = std::min(m.persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
   CUDA_CHECK(cudaEventRecord(m.start));
-  persistentTraceKernel<BinaryLayout, true><<<blocks, kThreadsPerBlock>>>(m.nodes.data(), m.triangles.data(), m.rays.data(), count,
+  persistentTraceKernel<true><<<blocks, kThreadsPerBlock>>>(m.nodes.data(), m.triangles.data(), m.rays.data(), count,
                                                             nullptr, m.occluded.data(), m.counter.data());
-  CUDA_CHECK_LAUNCH((persistentTraceKernel<BinaryLayout, true>));
+  CUDA_CHECK_LAUNCH((persistentTraceKernel<true>));
   CUDA_CHECK(cudaEventRecord(m.stop));
   CUDA_CHECK(cudaMemcpy(answer.data(), m.occluded.data(), batch.size(), cudaMemcpyDeviceToHost));
   float ms = 0.0f;

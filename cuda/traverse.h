@@ -22,16 +22,13 @@ enum class TraceQuery : std::uint8_t { Closest, Any };
 /// rays at a time from a global atomic counter until the batch is done.
 /// Variants of the persistent kernels exist for measuring: PersistentSpeculative
 /// (any-hit queries traverse speculatively, cuda/bvh_traverse.h; the default
-/// does not, measured faster on Hopper, bench/gpu.md), PersistentWithContraction (both queries built with
-/// FMA contraction, which the others are not: their answers then may name the
-/// other of two triangles at one distance than the host's traversal does) and
+/// does not, measured faster on Hopper, bench/gpu.md) and
 /// PersistentHighOccupancy (registers capped for 62.5% occupancy instead of
 /// 50%; same answers).
 enum class TraceScheduling : std::uint8_t {
   OneRayPerThread,
   PersistentThreads,
   PersistentSpeculative,
-  PersistentWithContraction,
   PersistentHighOccupancy,
 };
 

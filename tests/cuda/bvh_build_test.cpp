@@ -55,7 +55,8 @@ bool triangleHit(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c, fl
 TEST(GpuBvh, RayLeavingATrianglesPlaneMissesIt) {
   // A ray from just above the Cornell box's floor (y = 1e-7), going up: its
   // true distance to the plane y = 0 is negative, but the float sum rounds it
-  // to +8.8e-6 (the ray the 8-wide layout's looser boxes let reach the floor).
+  // to +8.8e-6 (found by the since removed 8-wide layout, whose looser boxes
+  // let it reach the floor).
   const Ray up{Vec3(434.204742f, 1.00000008e-07f, 368.608521f), 0.0f, Vec3(-0.271476686f, 0.174909338f, -0.946418047f)};
   const Vec3 a(552.8f, 0, 0), b(0, 0, 559.2f), c(549.6f, 0, 559.2f);  // the floor's triangle under the origin
   float t = 0.0f;

@@ -78,14 +78,6 @@ void expectKernelsAgree(const Scene& scene) {
     EXPECT_EQ(compareOcclusion(traceAnyOnHost(bvh.value(), shadow), any.value()).mismatches, 0u)
         << "kernel vs host any-hit traversal";
   }
-  // Built with FMA contraction, the kernels may only name the other of two
-  // triangles at one distance (cuda/traverse_contracted.h).
-  const Result<std::vector<GpuHit>> fused = traceClosest(bvh.value(), hard, TraceScheduling::PersistentWithContraction);
-  ASSERT_TRUE(fused.ok()) << fused.error().message;
-  std::vector<ReferenceHit> hostAsReference(host.size());
-  for (std::size_t i = 0; i < host.size(); ++i) hostAsReference[i] = {host[i].t, host[i].triangle};
-  const HitComparison f = compareClosestHits(hostAsReference, fused.value());
-  EXPECT_EQ(f.mismatches, 0u) << "contracted kernel vs host on hard rays: " << f.summary();
 }
 
 TEST(TraceKernels, AgreeWithEmbreeOnARandomSoup) {

@@ -21,7 +21,6 @@
 #include <tbb/parallel_for.h>
 
 #include "cuda/bvh_build.h"
-#include "cuda/bvh_wide.h"
 #include "cuda/device.h"
 #include "cuda/hit_compare.h"
 #include "cuda/jacobi.h"
@@ -29,7 +28,6 @@
 #include "cuda/ray_sets.h"
 #include "cuda/test_scenes.h"
 #include "cuda/traverse.h"
-#include "cuda/traverse_wide.h"
 #include "bench_table.h"
 #include "device_baselines.h"
 #include "radiosity_bench.h"
@@ -114,32 +112,6 @@ std::array<double, 3> timeKinds(const GpuBvh& bvh, const RayKinds& kinds, const 
 /// Mismatches per row re-decided in double precision (brute force over the triangles).
 constexpr std::size_t kArbitrationCap = 400;
 
-/// The persistent kernels built with FMA contraction: their speed, and their
-/// answers against the uncontracted kernels' (`plainHits` or `plainOccluded`,
-/// as traceRow traced them; ties at one distance allowed, nothing else: see
-/// cuda/traverse_contracted.h).
-void contractionRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const std::vector<Ray>& rays,
-                    TraceQuery query, const std::vector<GpuHit>& plainHits,
-                    const std::vector<std::uint8_t>& plainOccluded, double uncontractedMrays) {
-  HitComparison c;
-  if (query == TraceQuery::Closest) {
-    const Result<std::vector<GpuHit>> fused = traceClosest(bvh, rays, TraceScheduling::PersistentWithContraction);
-    if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
-    c = compareClosestHits(asReferenceHits(plainHits), fused.value());
-  } else {
-    const Result<std::vector<std::uint8_t>> fused = traceAny(bvh, rays, TraceScheduling::PersistentWithContraction);
-    if (!fused) { std::printf("error: %s\n", fused.error().message.c_str()); allPassed = false; return; }
-    c = compareOcclusion(plainOccluded, fused.value());
-  }
-  TraceBenchOptions options;
-  options.scheduling = TraceScheduling::PersistentWithContraction;
-  const Result<TraceTiming> t = timeTrace(bvh, rays, query, options);
-  const double mrays = t ? t->mraysPerSecond() : 0.0;
-  row("%-12s %-14s with FMA contraction %9.1f Mr/s (%.2fx); against without: %zu ties, %zu mismatches %s", sceneName,
-      kind, mrays, uncontractedMrays > 0.0 ? mrays / uncontractedMrays : 0.0, c.ties, c.mismatches,
-      c.mismatches == 0 ? "ok" : "(contraction changes answers)");
-}
-
 /// The persistent kernels with registers capped for more resident warps
 /// (TraceScheduling::PersistentHighOccupancy): their speed, and answers that
 /// must equal the uncapped kernels' bit for bit (spills change no arithmetic).
@@ -221,64 +193,6 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
     row("%-12s %-14s persistent with speculation %9.1f Mr/s: speculation gains %.2fx", sceneName, kind, speculative,
         speculative / persistent);
   if (timeIt) occupancyRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
-  if (timeIt) contractionRow(sceneName, kind, bvh, rays, query, gpuHits, gpuOccluded, persistent);
-}
-
-/// The 8-wide compressed layout (cuda/bvh_wide.h), collapsed from `binary`,
-/// with and without merged leaves: speed against the 2-wide kernels on the
-/// same rays, and answers that must equal theirs (the same triangle or an
-/// exact tie; any-hit identical).
-void wideLayoutRows(const char* name, const GpuBvh& binary, const RayKinds& kinds) {
-  // The 2-wide kernels' answers and speed, once for both wide variants.
-  std::vector<GpuHit> twoHits[3];
-  std::vector<std::uint8_t> twoOccluded[3];
-  const std::array<double, 3> twoMrays = timeKinds(binary, kinds);
-  for (int k = 0; k < 3; ++k) {
-    const bool closest = RayKinds::kQueries[k] == TraceQuery::Closest;
-    Status traced;
-    if (closest) {
-      Result<std::vector<GpuHit>> hits = traceClosest(binary, kinds[k]);
-      if (hits) twoHits[k] = std::move(hits.value());
-      else traced = hits.error();
-    } else {
-      Result<std::vector<std::uint8_t>> occluded = traceAny(binary, kinds[k]);
-      if (occluded) twoOccluded[k] = std::move(occluded.value());
-      else traced = occluded.error();
-    }
-    if (!traced) { std::printf("error: %s\n", traced.message().c_str()); allPassed = false; return; }
-  }
-  for (int merge : {0, 4}) {
-    WideBvhOptions options;
-    options.mergeLeavesUpTo = merge;
-    const Result<GpuWideBvh> wide = buildGpuWideBvh(binary, options);
-    if (!wide) { std::printf("error: %s\n", wide.error().message.c_str()); allPassed = false; return; }
-    std::string line;
-    bool ok = true;
-    for (int k = 0; k < 3; ++k) {
-      const TraceQuery query = RayKinds::kQueries[k];
-      HitComparison c;
-      if (query == TraceQuery::Closest) {
-        const Result<std::vector<GpuHit>> eight = traceClosestWide(wide.value(), kinds[k]);
-        if (!eight) { std::printf("error: %s\n", eight.error().message.c_str()); allPassed = false; return; }
-        c = compareClosestHits(asReferenceHits(twoHits[k]), eight.value());
-      } else {
-        const Result<std::vector<std::uint8_t>> eight = traceAnyWide(wide.value(), kinds[k]);
-        if (!eight) { std::printf("error: %s\n", eight.error().message.c_str()); allPassed = false; return; }
-        c = compareOcclusion(twoOccluded[k], eight.value());
-      }
-      ok = ok && c.mismatches == 0;
-      const Result<TraceTiming> t8 = timeTraceWide(wide.value(), kinds[k], query);
-      const double m8 = t8 ? t8->mraysPerSecond() : 0.0, m2 = twoMrays[std::size_t(k)];
-      char part[160];
-      std::snprintf(part, sizeof(part), " %s %.1f Mr/s (%.2fx 2-wide, %zu mism)", RayKinds::kNames[k], m8,
-                    m2 > 0 ? m8 / m2 : 0.0, c.mismatches);
-      line += part;
-    }
-    allPassed = allPassed && ok;
-    row("%-12s 8-wide, merge <= %d: %zu nodes, %.1f children/node, %.1f bytes/tri, build +%.0f ms |%s %s", name, merge,
-        wide->stats.nodes, wide->stats.averageChildren(), wide->bytesPerTriangle(), wide->stats.buildSeconds * 1e3,
-        line.c_str(), ok ? "ok" : "FAIL");
-  }
 }
 
 void traversalScene(const char* name, const Scene& scene, int width, int height) {
@@ -297,7 +211,6 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
   const RayKinds kinds = rayKinds(scene, soup, *embree.value(), primaryRays(scene.camera, width, height));
   for (int k = 0; k < 3; ++k)
     traceRow(name, RayKinds::kNames[k], bvh, *embree.value(), soup, kinds[k], RayKinds::kQueries[k], true);
-  wideLayoutRows(name, bvh, kinds);
   const std::pair<HardRayKind, const char*> hard[] = {{HardRayKind::StartOnSurface, "start-surface"},
                                                       {HardRayKind::Grazing, "grazing"},
                                                       {HardRayKind::AtEdgeOrVertex, "edge/vertex"}};
