@@ -48,6 +48,8 @@ add_subdirectory(shading)
 add_subdirectory(raytrace)
 add_subdirectory(radiosity)
 add_subdirectory(cuda)
+# Built only for the tests and tools that link it.
+add_subdirectory(validation EXCLUDE_FROM_ALL)
 add_subdirectory(tools)
 
 if(PENUMBRA_BUILD_TESTS)

@@ -1,16 +1,11 @@
 # Device code behind plain C++ headers: nothing outside this folder includes a
 # CUDA header, so the rest of the engine builds the same with or without it.
-# The BVH builder, its host traversal and the validation helpers are plain C++
-# and are built either way, so that CPU-only builds validate the GPU layout.
+# The BVH builder, its host traversal and the renderer's host backend are
+# plain C++ and are built either way, so that CPU-only builds test them.
 set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device_selection.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/exact_reference.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/hit_compare.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_reference.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/ray_sets.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.cpp)
 file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)

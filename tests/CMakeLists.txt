@@ -30,12 +30,12 @@ if(PENUMBRA_OPENIMAGEIO)
   penumbra_test_suite(radiosity penumbra::engine penumbra::raytrace penumbra::radiosity)
   penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 endif()
-penumbra_test_suite(cuda penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity)
+penumbra_test_suite(cuda penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity penumbra::validation)
 if(TARGET cli_tests)
   add_dependencies(cli_tests penumbra)
 endif()
 
-# The layers (engine <- csg, shading <- raytrace, cuda <- radiosity <- tools):
+# The layers (engine <- csg, shading <- raytrace, cuda <- radiosity <- validation <- tools):
 # no folder includes a header of a target it does not link, and each links
 # what it includes. The graph is written once, in tools/check_layers.sh.
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})

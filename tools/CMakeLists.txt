@@ -21,7 +21,7 @@ if(PENUMBRA_HAVE_CUDA)
   add_executable(gpu_validate ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/gpu_validate.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/radiosity_bench.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bench/device_baselines.cu)
-  target_link_libraries(gpu_validate PRIVATE penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity TBB::tbb CUDA::cudart_static)
+  target_link_libraries(gpu_validate PRIVATE penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity penumbra::validation TBB::tbb CUDA::cudart_static)
   if(TARGET CUDA::cublas)
     target_link_libraries(gpu_validate PRIVATE CUDA::cublas)
     target_compile_definitions(gpu_validate PRIVATE PENUMBRA_HAVE_CUBLAS=1)

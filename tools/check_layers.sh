@@ -12,7 +12,8 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}
 cd "$root"
 
-#   engine <- csg, shading <- raytrace, cuda <- radiosity <- tools
+#   engine <- csg, shading <- raytrace, cuda <- radiosity <- validation <- tools
+# validation/ is linked by tests and tools only: no library folder may include it.
 declare -A layers=(
   [engine]=""
   [csg]="engine"
@@ -20,8 +21,9 @@ declare -A layers=(
   [raytrace]="engine csg shading"
   [cuda]="engine shading"
   [radiosity]="engine csg raytrace cuda"
+  [validation]="engine cuda radiosity"
 )
-order=(engine csg shading raytrace cuda radiosity)
+order=(engine csg shading raytrace cuda radiosity validation)
 failures=0
 fail() {
   echo "layers: $*" >&2

@@ -12,13 +12,13 @@
 #include <gtest/gtest.h>
 
 #include "cuda/bvh_traverse.h"
-#include "cuda/hit_compare.h"
-#include "cuda/ray_sets.h"
-#include "cuda/test_scenes.h"
 #include "embree_reference.h"
 #include "engine/diagnostics.h"
 #include "engine/rng.h"
 #include "engine/scene_loader.h"
+#include "validation/hit_compare.h"
+#include "validation/ray_sets.h"
+#include "validation/test_scenes.h"
 
 namespace penumbra::cuda {
 namespace {
@@ -224,7 +224,7 @@ HitComparison occlusionAgainstEmbree(const EmbreeScene& embree, const TriangleSo
 
 /// Primary, shadow, diffuse and hard rays on `scene`, GPU layout against
 /// Embree. Every mismatch must be a tie, a rounding tie or Embree's error as
-/// the double-precision arbiter (cuda/exact_reference.h) decides it.
+/// the double-precision arbiter (validation/exact_reference.h) decides it.
 void expectAgreesWithEmbree(const Scene& scene, int imageSize, std::size_t hardCount) {
   const TriangleSoup soup = flattenScene(scene);
   ASSERT_EQ(soup.size(), scene.uniqueTriangleCount());

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "cuda/bvh_build.h"
-#include "cuda/ray_sets.h"
 #include "raytrace/embree_scene.h"
+#include "validation/ray_sets.h"
 
 namespace penumbra::cuda {
 

@@ -2,7 +2,7 @@
 // method (Embree visibility): the same samples, seeds and rays, so within
 // 1e-6 absolute, except where a ray passes within float rounding of an edge
 // and the two tracers round it differently; such entries must lie within the
-// bounds exact visibility gives (radiosity/form_factor_agreement.h). The host
+// bounds exact visibility gives (validation/form_factor_agreement.h). The host
 // variant runs the kernels' traversal code on the CPU.
 #include "radiosity/gpu_form_factors.h"
 
@@ -13,7 +13,7 @@
 
 #include "gpu_test_support.h"
 #include "radiosity/embree_visibility.h"
-#include "radiosity/form_factor_agreement.h"
+#include "validation/form_factor_agreement.h"
 
 namespace penumbra {
 namespace {

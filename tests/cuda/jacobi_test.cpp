@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cuda/device.h"
-#include "cuda/jacobi_reference.h"
+#include "validation/jacobi_reference.h"
 
 namespace penumbra::cuda {
 namespace {

@@ -1,4 +1,4 @@
-#include "cuda/ray_sets.h"
+#include "validation/ray_sets.h"
 
 #include <gtest/gtest.h>
 

@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "cuda/device.h"
-#include "cuda/hit_compare.h"
-#include "cuda/ray_sets.h"
-#include "cuda/test_scenes.h"
 #include "embree_reference.h"
-#include "gpu_test_support.h"
 #include "engine/rng.h"
+#include "gpu_test_support.h"
+#include "validation/hit_compare.h"
+#include "validation/ray_sets.h"
+#include "validation/test_scenes.h"
 
 namespace penumbra::cuda {
 namespace {

@@ -20,20 +20,20 @@
 
 #include <tbb/parallel_for.h>
 
+#include "bench_table.h"
 #include "cuda/bvh_build.h"
 #include "cuda/device.h"
-#include "cuda/hit_compare.h"
 #include "cuda/jacobi.h"
-#include "cuda/jacobi_reference.h"
-#include "cuda/ray_sets.h"
-#include "cuda/test_scenes.h"
 #include "cuda/traverse.h"
-#include "bench_table.h"
 #include "device_baselines.h"
-#include "radiosity_bench.h"
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
+#include "radiosity_bench.h"
 #include "raytrace/embree_scene.h"
+#include "validation/hit_compare.h"
+#include "validation/jacobi_reference.h"
+#include "validation/ray_sets.h"
+#include "validation/test_scenes.h"
 
 namespace penumbra::cuda {
 namespace {
@@ -78,7 +78,7 @@ EmbreeRun traceEmbree(const EmbreeScene& embree, const TriangleSoup& soup, const
 }
 
 /// The three timed ray kinds of a scene: primary rays, and shadow and diffuse
-/// rays from where Embree's primary hits landed (cuda/ray_sets.h).
+/// rays from where Embree's primary hits landed (validation/ray_sets.h).
 struct RayKinds {
   std::vector<Ray> primary, shadow, diffuse;
   std::vector<ReferenceHit> primaryHits;  // Embree's, which the shadow and diffuse rays start from
@@ -157,7 +157,7 @@ void traceRow(const char* sceneName, const char* kind, const GpuBvh& bvh, const 
     c = compareOcclusion(reference.occluded, gpuOccluded);
     arbitrateOcclusion(c, soup.vertices, rays, reference.occluded, gpuOccluded, kArbitrationCap);
   }
-  // Every mismatch is re-decided in double precision (cuda/exact_reference.h)
+  // Every mismatch is re-decided in double precision (validation/exact_reference.h)
   // up to kArbitrationCap rays. Rays aimed at edges and vertices and along
   // edges disagree with Embree too often for all of them to be arbitrated by
   // brute force: there none of the arbitrated may be ours, the rest is
@@ -220,7 +220,7 @@ void traversalScene(const char* name, const Scene& scene, int width, int height)
            TraceQuery::Any, false);
 }
 
-/// The same rays in 8 x 4 pixel tiles instead of scanlines (cuda/ray_sets.h),
+/// The same rays in 8 x 4 pixel tiles instead of scanlines (validation/ray_sets.h),
 /// on `bvh`: what ray order alone is worth to the kernels.
 void rayOrderRow(const char* name, const Scene& scene, const TriangleSoup& soup, const EmbreeScene& embree,
                  const GpuBvh& bvh, int width, int height) {

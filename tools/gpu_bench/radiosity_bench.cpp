@@ -7,13 +7,13 @@
 #include "bench_table.h"
 #include "cuda/device.h"
 #include "cuda/jacobi.h"
-#include "cuda/jacobi_reference.h"
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
 #include "radiosity/embree_visibility.h"
-#include "radiosity/form_factor_agreement.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/gpu_form_factors.h"
+#include "validation/form_factor_agreement.h"
+#include "validation/jacobi_reference.h"
 
 namespace penumbra::cuda::bench {
 

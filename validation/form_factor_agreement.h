@@ -2,7 +2,7 @@
 // How two raycast form-factor matrices made from the same samples (CPU with
 // Embree's visibility, GPU with our traversal's) agree, with the differences
 // traced back to their rays: an entry that differs is explained when the
-// double-precision arbiter (cuda/exact_reference.h) finds rays in its pair
+// double-precision arbiter (validation/exact_reference.h) finds rays in its pair
 // that pass within float rounding of an edge, so that either tracer's answer
 // is one exact arithmetic allows, and the entry lies within what those rays
 // could give. That separates rounding at edges from a wrong answer.

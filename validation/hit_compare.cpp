@@ -1,11 +1,11 @@
-#include "cuda/hit_compare.h"
+#include "validation/hit_compare.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
 
-#include "cuda/exact_reference.h"
+#include "validation/exact_reference.h"
 
 namespace penumbra::cuda {
 

@@ -1,4 +1,4 @@
-#include "cuda/test_scenes.h"
+#include "validation/test_scenes.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "cuda/exact_reference.h"
+#include "validation/exact_reference.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "radiosity/form_factor_agreement.h"
+#include "validation/form_factor_agreement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "cuda/bvh_build.h"
-#include "cuda/exact_reference.h"
 #include "radiosity/raycast_samples.h"
 #include "radiosity/visibility_ray.h"
+#include "validation/exact_reference.h"
 
 namespace penumbra {
 namespace {

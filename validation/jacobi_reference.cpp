@@ -1,4 +1,4 @@
-#include "cuda/jacobi_reference.h"
+#include "validation/jacobi_reference.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cuda/bvh_traverse.h"
-#include "cuda/ray_sets.h"
+#include "validation/ray_sets.h"
 
 namespace penumbra::cuda {
 
@@ -29,7 +29,7 @@ struct HitComparison {
   std::size_t candidateFarther = 0;
   double largestSameTriangleDistanceError = 0.0;  // relative, over rays naming the same triangle
   /// After arbitrate*: each mismatch re-decided in double precision
-  /// (cuda/exact_reference.h). A mismatch where exact arithmetic allows the
+  /// (validation/exact_reference.h). A mismatch where exact arithmetic allows the
   /// candidate's answer and not the reference's is the reference's error;
   /// where it allows both (the ray passes within float rounding of an edge or
   /// an interval end) it is a rounding tie; where it does not allow the
