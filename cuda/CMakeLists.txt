@@ -8,11 +8,38 @@ set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.cpp)
-file(GLOB cuda_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+# Built only with the back end; no_cuda.cpp stands in for their entry points without it.
+set(cuda_device_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/check.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/device.cu
+  ${CMAKE_CURRENT_SOURCE_DIR}/jacobi.cu
+  ${CMAKE_CURRENT_SOURCE_DIR}/nccl_loader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cu
+  ${CMAKE_CURRENT_SOURCE_DIR}/traverse.cu
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront.cu)
+# The plain C++ headers, installed: what other folders include.
+set(cuda_headers
+  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_traverse.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/device.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/jacobi.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/smoke.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/traverse.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_driver.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_run.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_stages.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_view.h)
+# The headers that bring in the CUDA runtime, for the device sources only: not installed.
+set(cuda_device_headers
+  ${CMAKE_CURRENT_SOURCE_DIR}/check.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/device_buffer.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/nccl_loader.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/trace_batch.cuh
+  ${CMAKE_CURRENT_SOURCE_DIR}/trace_kernels.cuh)
 if(PENUMBRA_HAVE_CUDA)
-  file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  list(FILTER cuda_sources EXCLUDE REGEX "/no_cuda\\.cpp$")
-  add_library(penumbra_cuda ${cuda_sources} ${cuda_headers})
+  add_library(penumbra_cuda ${cuda_host_sources} ${cuda_device_sources} ${cuda_headers} ${cuda_device_headers})
   # The static runtime loads the driver at run time, so programs start (and
   # report 0 devices) on machines without a driver or a CUDA toolkit.
   target_link_libraries(penumbra_cuda PUBLIC penumbra::engine penumbra::shading PRIVATE CUDA::cudart_static spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
@@ -27,7 +54,7 @@ if(PENUMBRA_HAVE_CUDA)
   # GLM's defaulted constructors carry __host__ __device__, which nvcc reports (20012) and ignores.
   target_compile_options(penumbra_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
 else()
-  add_library(penumbra_cuda ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda.cpp ${cuda_host_sources})
+  add_library(penumbra_cuda ${CMAKE_CURRENT_SOURCE_DIR}/no_cuda.cpp ${cuda_host_sources} ${cuda_headers})
   target_link_libraries(penumbra_cuda PUBLIC penumbra::engine penumbra::shading)
 endif()
 add_library(penumbra::cuda ALIAS penumbra_cuda)
