@@ -166,6 +166,19 @@ __global__ void convertMatrix(const float* __restrict__ in, T* __restrict__ out,
   }
 }
 
+constexpr int kConvertThreads = 256;
+
+/// The blocks of `threads` threads of `kernel` that `device` holds at once: a
+/// grid-stride loop's grid that fills the GPU, whatever its multiprocessors.
+template <class Kernel>
+Status fillingGrid(Kernel kernel, int threads, int device, int& blocks) {
+  int multiprocessors = 0, perMultiprocessor = 0;
+  CUDA_CHECK(cudaDeviceGetAttribute(&multiprocessors, cudaDevAttrMultiProcessorCount, device));
+  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perMultiprocessor, kernel, threads, 0));
+  blocks = std::max(1, multiprocessors * perMultiprocessor);
+  return {};
+}
+
 /// One GPU's share of the system: its block of rows of F and the whole of B,
 /// E and rho, padded to ld columns, with its own stream.
 struct Slot {
@@ -230,15 +243,18 @@ struct System {
       CUDA_CHECK(cudaMemcpy2D(slot.matrixFloat.data(), ld * sizeof(float), f + std::size_t(slot.rowBegin) * n,
                               n * sizeof(float), n * sizeof(float), rows, cudaMemcpyHostToDevice));
       if (precision != MatrixPrecision::Float) {
-        const int blocks = 132 * 8;
+        int blocks = 0;
         if (precision == MatrixPrecision::Half) {
           if (Status s = slot.matrixHalf.allocate(rows * ld); !s) return s;
-          convertMatrix<__half><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixHalf.data(), rows * ld, scale);
+          if (Status s = fillingGrid(convertMatrix<__half>, kConvertThreads, slot.device, blocks); !s) return s;
+          convertMatrix<__half><<<blocks, kConvertThreads>>>(slot.matrixFloat.data(), slot.matrixHalf.data(),
+                                                             rows * ld, scale);
           CUDA_CHECK_LAUNCH(convertMatrix<__half>);
         } else {
           if (Status s = slot.matrixBf16.allocate(rows * ld); !s) return s;
-          convertMatrix<__nv_bfloat16><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixBf16.data(), rows * ld,
-                                                        scale);
+          if (Status s = fillingGrid(convertMatrix<__nv_bfloat16>, kConvertThreads, slot.device, blocks); !s) return s;
+          convertMatrix<__nv_bfloat16><<<blocks, kConvertThreads>>>(slot.matrixFloat.data(), slot.matrixBf16.data(),
+                                                                    rows * ld, scale);
           CUDA_CHECK_LAUNCH(convertMatrix<__nv_bfloat16>);
         }
         CUDA_CHECK(cudaDeviceSynchronize());
