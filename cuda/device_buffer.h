@@ -1,6 +1,8 @@
 #pragma once
-// Device memory owned like a std::vector: freed when the buffer goes, every
-// transfer checked. Include from cuda/*.cu and cuda/*.cpp only.
+// Device memory owned like a std::vector and CUDA events owned like a
+// unique_ptr: released when their owner goes, on every path out of a
+// function that fails half way, every transfer checked. Include from
+// cuda/*.cu and cuda/*.cpp only.
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -66,6 +68,39 @@ class DeviceBuffer {
 
   T* data_ = nullptr;
   std::size_t size_ = 0;
+};
+
+/// A CUDA event, destroyed with its owner; create() makes it on the current device.
+class DeviceEvent {
+ public:
+  DeviceEvent() = default;
+  ~DeviceEvent() { release(); }
+  DeviceEvent(const DeviceEvent&) = delete;
+  DeviceEvent& operator=(const DeviceEvent&) = delete;
+  DeviceEvent(DeviceEvent&& other) noexcept : event_(std::exchange(other.event_, nullptr)) {}
+  DeviceEvent& operator=(DeviceEvent&& other) noexcept {
+    if (this != &other) {
+      release();
+      event_ = std::exchange(other.event_, nullptr);
+    }
+    return *this;
+  }
+
+  Status create(unsigned flags = cudaEventDefault) {
+    release();
+    CUDA_CHECK(cudaEventCreateWithFlags(&event_, flags));
+    return {};
+  }
+
+  cudaEvent_t get() const { return event_; }
+
+ private:
+  void release() {
+    if (event_) CUDA_CHECK_LOG(cudaEventDestroy(event_));
+    event_ = nullptr;
+  }
+
+  cudaEvent_t event_ = nullptr;
 };
 
 }  // namespace penumbra::cuda

@@ -185,7 +185,7 @@ struct Slot {
   int device = 0;
   int rowBegin = 0, rowEnd = 0;
   cudaStream_t stream = nullptr;
-  cudaEvent_t computed = nullptr;  // recorded after this slot's kernel of the current iteration
+  DeviceEvent computed;  // recorded after this slot's kernel of the current iteration
   DeviceBuffer<float> matrixFloat;
   DeviceBuffer<__half> matrixHalf;
   DeviceBuffer<__nv_bfloat16> matrixBf16;
@@ -196,9 +196,8 @@ struct Slot {
   Slot(const Slot&) = delete;
   Slot& operator=(const Slot&) = delete;
   ~Slot() {
-    // The buffers (destroyed after this body) and the stream belong to `device`.
+    // The buffers and the event (released after this body) and the stream belong to `device`.
     CUDA_CHECK_LOG(cudaSetDevice(device));
-    if (computed) CUDA_CHECK_LOG(cudaEventDestroy(computed));
     if (stream) CUDA_CHECK_LOG(cudaStreamDestroy(stream));
   }
   std::size_t rows() const { return std::size_t(rowEnd - rowBegin); }
@@ -235,7 +234,7 @@ struct System {
   Status upload(Slot& slot, const float* f, const float* rhoHost, const float* emissionHost, float scale) {
     CUDA_CHECK(cudaSetDevice(slot.device));
     CUDA_CHECK(cudaStreamCreate(&slot.stream));
-    CUDA_CHECK(cudaEventCreateWithFlags(&slot.computed, cudaEventDisableTiming));
+    if (Status s = slot.computed.create(cudaEventDisableTiming); !s) return s;
     const std::size_t rows = slot.rows();
     if (rows > 0) {
       if (Status s = slot.matrixFloat.allocate(rows * ld); !s) return s;
@@ -301,7 +300,7 @@ struct System {
           break;
       }
     }
-    CUDA_CHECK(cudaEventRecord(slot.computed, slot.stream));
+    CUDA_CHECK(cudaEventRecord(slot.computed.get(), slot.stream));
     return {};
   }
 
@@ -379,7 +378,7 @@ struct System {
       CUDA_CHECK(cudaSetDevice(target->device));
       for (const auto& source : slots) {
         if (source == target || source->rows() == 0) continue;
-        CUDA_CHECK(cudaStreamWaitEvent(target->stream, source->computed, 0));
+        CUDA_CHECK(cudaStreamWaitEvent(target->stream, source->computed.get(), 0));
         for (int c = 0; c < 3; ++c) {
           const std::size_t at = std::size_t(c) * ld + std::size_t(source->rowBegin);
           CUDA_CHECK(cudaMemcpyPeerAsync(target->b[to].data() + at, target->device, source->b[to].data() + at,
@@ -495,24 +494,22 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
   // event and it waits for theirs before its stop event.
   Slot& first = *system.slots.front();
   CUDA_CHECK(cudaSetDevice(first.device));
-  cudaEvent_t start = nullptr, stop = nullptr;
-  CUDA_CHECK(cudaEventCreate(&start));
-  CUDA_CHECK(cudaEventCreate(&stop));
-  CUDA_CHECK(cudaEventRecord(start, first.stream));
+  DeviceEvent start, stop;
+  if (Status s = start.create(); !s) return s.error();
+  if (Status s = stop.create(); !s) return s.error();
+  CUDA_CHECK(cudaEventRecord(start.get(), first.stream));
   for (const auto& slot : system.slots) {
     CUDA_CHECK(cudaSetDevice(slot->device));
-    CUDA_CHECK(cudaStreamWaitEvent(slot->stream, start, 0));
+    CUDA_CHECK(cudaStreamWaitEvent(slot->stream, start.get(), 0));
   }
   int current = 0;
   const Status failure = iterate(system, options, result, current);
   CUDA_CHECK(cudaSetDevice(first.device));
-  for (const auto& slot : system.slots) CUDA_CHECK(cudaStreamWaitEvent(first.stream, slot->computed, 0));
-  CUDA_CHECK(cudaEventRecord(stop, first.stream));
-  CUDA_CHECK(cudaEventSynchronize(stop));
+  for (const auto& slot : system.slots) CUDA_CHECK(cudaStreamWaitEvent(first.stream, slot->computed.get(), 0));
+  CUDA_CHECK(cudaEventRecord(stop.get(), first.stream));
+  CUDA_CHECK(cudaEventSynchronize(stop.get()));
   float ms = 0.0f;
-  CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
-  CUDA_CHECK(cudaEventDestroy(start));
-  CUDA_CHECK(cudaEventDestroy(stop));
+  CUDA_CHECK(cudaEventElapsedTime(&ms, start.get(), stop.get()));
   if (!failure) return failure.error();
   result.msPerIteration = double(ms) / double(result.iterations + 1);  // the last launch ran too
 

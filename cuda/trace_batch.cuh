@@ -143,22 +143,20 @@ inline Result<TraceTiming> timeTraceWith(const GpuBvh& bvh, const std::vector<Ra
   if (Status s = batch.prepare(bvh, rays, query); !s) return Error{s.message()};
   for (int i = 0; i < options.warmup; ++i)
     if (Status s = batch.launch(query, options.scheduling); !s) return Error{s.message()};
-  cudaEvent_t start = nullptr, stop = nullptr;
-  if (cudaEventCreate(&start) != cudaSuccess || cudaEventCreate(&stop) != cudaSuccess)
-    return Error{"timeTrace: cudaEventCreate failed"};
+  DeviceEvent start, stop;
+  if (!start.create() || !stop.create()) return Error{"timeTrace: cudaEventCreate failed"};
   std::vector<float> ms;
   Status failure;
   for (int i = 0; i < std::max(1, options.repeats) && failure; ++i) {
-    cudaEventRecord(start);
+    cudaEventRecord(start.get());
     failure = batch.launch(query, options.scheduling);
-    cudaEventRecord(stop);
+    cudaEventRecord(stop.get());
     float elapsed = 0.0f;
-    if (cudaEventSynchronize(stop) != cudaSuccess || cudaEventElapsedTime(&elapsed, start, stop) != cudaSuccess)
+    if (cudaEventSynchronize(stop.get()) != cudaSuccess ||
+        cudaEventElapsedTime(&elapsed, start.get(), stop.get()) != cudaSuccess)
       failure = Error{"timeTrace: event timing failed"};
     ms.push_back(elapsed);
   }
-  cudaEventDestroy(start);
-  cudaEventDestroy(stop);
   if (!failure) return Error{failure.message()};
   std::sort(ms.begin(), ms.end());
   TraceTiming timing;

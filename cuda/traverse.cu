@@ -40,15 +40,13 @@ struct OcclusionTracer::Impl {
   DeviceBuffer<Ray> rays;
   DeviceBuffer<std::uint8_t> occluded;
   DeviceBuffer<int> counter;
-  cudaEvent_t start = nullptr, stop = nullptr;
+  DeviceEvent start, stop;
   int persistentBlocks = 1;
   double kernelSeconds = 0.0;
   std::uint64_t raysTraced = 0;
 
   ~Impl() {
-    CUDA_CHECK_LOG(cudaSetDevice(device));  // the buffers, freed after this body, live there
-    if (start) CUDA_CHECK_LOG(cudaEventDestroy(start));
-    if (stop) CUDA_CHECK_LOG(cudaEventDestroy(stop));
+    CUDA_CHECK_LOG(cudaSetDevice(device));  // the buffers and events, released after this body, live there
   }
 };
 
@@ -66,8 +64,8 @@ Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh& b
   if (Status s = impl->nodes.upload(bvh.nodes); !s) return s.error();
   if (Status s = impl->triangles.upload(bvh.triangles); !s) return s.error();
   if (Status s = impl->counter.allocate(1); !s) return s.error();
-  CUDA_CHECK(cudaEventCreate(&impl->start));
-  CUDA_CHECK(cudaEventCreate(&impl->stop));
+  if (Status s = impl->start.create(); !s) return s.error();
+  if (Status s = impl->stop.create(); !s) return s.error();
   int sms = 0, perSm = 0;
   CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
   CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perSm, persistentTraceKernel<true>, kThreadsPerBlock, 0));
@@ -90,14 +88,14 @@ Status OcclusionTracer::traceAny(std::span<const Ray> batch, std::vector<std::ui
   CUDA_CHECK(cudaMemsetAsync(m.counter.data(), 0, sizeof(int)));
   const int count = int(batch.size());
   const int blocks = std::min(m.persistentBlocks, (count + kThreadsPerBlock - 1) / kThreadsPerBlock);
-  CUDA_CHECK(cudaEventRecord(m.start));
+  CUDA_CHECK(cudaEventRecord(m.start.get()));
   persistentTraceKernel<true><<<blocks, kThreadsPerBlock>>>(m.nodes.data(), m.triangles.data(), m.rays.data(), count,
                                                             nullptr, m.occluded.data(), m.counter.data());
   CUDA_CHECK_LAUNCH((persistentTraceKernel<true>));
-  CUDA_CHECK(cudaEventRecord(m.stop));
+  CUDA_CHECK(cudaEventRecord(m.stop.get()));
   CUDA_CHECK(cudaMemcpy(answer.data(), m.occluded.data(), batch.size(), cudaMemcpyDeviceToHost));
   float ms = 0.0f;
-  CUDA_CHECK(cudaEventElapsedTime(&ms, m.start, m.stop));
+  CUDA_CHECK(cudaEventElapsedTime(&ms, m.start.get(), m.stop.get()));
   m.kernelSeconds += double(ms) * 1e-3;
   m.raysTraced += batch.size();
   return {};

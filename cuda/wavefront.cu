@@ -35,15 +35,9 @@ class DeviceBackend {
   DeviceBackend() = default;
   DeviceBackend(const DeviceBackend&) = delete;
   DeviceBackend& operator=(const DeviceBackend&) = delete;
-  ~DeviceBackend() {
-    if (start_) CUDA_CHECK_LOG(cudaEventDestroy(start_));
-    if (stop_) CUDA_CHECK_LOG(cudaEventDestroy(stop_));
-  }
-
   Status init() {
-    CUDA_CHECK(cudaEventCreate(&start_));
-    CUDA_CHECK(cudaEventCreate(&stop_));
-    return {};
+    if (Status s = start_.create(); !s) return s;
+    return stop_.create();
   }
 
   template <class T>
@@ -73,13 +67,13 @@ class DeviceBackend {
   Status launch(const char* name, std::uint32_t count, const Stage& stage) {
     if (count == 0) return {};
     const unsigned blocks = (count + kThreadsPerBlock - 1) / kThreadsPerBlock;
-    CUDA_CHECK(cudaEventRecord(start_));
+    CUDA_CHECK(cudaEventRecord(start_.get()));
     stageKernel<Stage><<<blocks, kThreadsPerBlock>>>(stage, count);
     CUDA_CHECK_LAUNCH(stageKernel);
-    CUDA_CHECK(cudaEventRecord(stop_));
-    CUDA_CHECK(cudaEventSynchronize(stop_));
+    CUDA_CHECK(cudaEventRecord(stop_.get()));
+    CUDA_CHECK(cudaEventSynchronize(stop_.get()));
     float ms = 0.0f;
-    CUDA_CHECK(cudaEventElapsedTime(&ms, start_, stop_));
+    CUDA_CHECK(cudaEventElapsedTime(&ms, start_.get(), stop_.get()));
     stageMs[name] += double(ms);
     return {};
   }
@@ -87,8 +81,8 @@ class DeviceBackend {
   std::map<std::string, double> stageMs;
 
  private:
-  cudaEvent_t start_ = nullptr;
-  cudaEvent_t stop_ = nullptr;
+  DeviceEvent start_;
+  DeviceEvent stop_;
 };
 
 /// The scene's arrays on the device, each uploaded once.
