@@ -4,7 +4,7 @@
 # plain C++ and are built either way, so that CPU-only builds test them.
 set(cuda_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/bvh_build.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/device_selection.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/jacobi_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/host_trace.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/wavefront_scene.cpp)

@@ -26,9 +26,27 @@ constexpr int kWarpSize = 32;
 /// every lane's 16-byte load is in bounds and aligned, with no tail loop.
 constexpr std::size_t kColumnPadding = 256;
 
-/// 16 bytes of one row of F as floats.
+__device__ inline float2 toFloat2(__half2 pair) { return __half22float2(pair); }
+__device__ inline float2 toFloat2(__nv_bfloat162 pair) { return __bfloat1622float2(pair); }
+
+/// 16 bytes of one row of F as floats: eight half or bf16 values, converted in pairs.
 template <class T>
-struct Slice;
+struct Slice {
+  static constexpr int kCount = 8;
+  using Pair = std::conditional_t<std::is_same_v<T, __half>, __half2, __nv_bfloat162>;
+  __device__ static void load(const T* p, float (&out)[kCount]) {
+    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
+    const unsigned words[4] = {v.x, v.y, v.z, v.w};
+#pragma unroll
+    for (int k = 0; k < 4; ++k) {
+      Pair h;
+      memcpy(&h, &words[k], sizeof(h));
+      const float2 f = toFloat2(h);
+      out[2 * k] = f.x;
+      out[2 * k + 1] = f.y;
+    }
+  }
+};
 
 template <>
 struct Slice<float> {
@@ -36,40 +54,6 @@ struct Slice<float> {
   __device__ static void load(const float* p, float (&out)[kCount]) {
     const float4 v = __ldcs(reinterpret_cast<const float4*>(p));  // streamed: F is read once per iteration
     out[0] = v.x; out[1] = v.y; out[2] = v.z; out[3] = v.w;
-  }
-};
-
-template <>
-struct Slice<__half> {
-  static constexpr int kCount = 8;
-  __device__ static void load(const __half* p, float (&out)[kCount]) {
-    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
-    const unsigned words[4] = {v.x, v.y, v.z, v.w};
-#pragma unroll
-    for (int k = 0; k < 4; ++k) {
-      __half2 h;
-      memcpy(&h, &words[k], sizeof(h));
-      const float2 f = __half22float2(h);
-      out[2 * k] = f.x;
-      out[2 * k + 1] = f.y;
-    }
-  }
-};
-
-template <>
-struct Slice<__nv_bfloat16> {
-  static constexpr int kCount = 8;
-  __device__ static void load(const __nv_bfloat16* p, float (&out)[kCount]) {
-    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
-    const unsigned words[4] = {v.x, v.y, v.z, v.w};
-#pragma unroll
-    for (int k = 0; k < 4; ++k) {
-      __nv_bfloat162 h;
-      memcpy(&h, &words[k], sizeof(h));
-      const float2 f = __bfloat1622float2(h);
-      out[2 * k] = f.x;
-      out[2 * k + 1] = f.y;
-    }
   }
 };
 
@@ -267,6 +251,14 @@ struct System {
     return slot.sums.allocate(2);
   }
 
+  template <class T>
+  Status launchIteration(Slot& slot, const T* matrix, int blocks, const float* bIn, float* bOut, double* sums) {
+    jacobiIteration<T><<<blocks, kWarpsPerBlock * kWarpSize, 0, slot.stream>>>(
+        matrix, slot.rowBegin, slot.rowEnd, ld, matrixScale, bIn, bOut, slot.emission.data(), slot.rho.data(), sums);
+    CUDA_CHECK_LAUNCH(jacobiIteration<T>);
+    return {};
+  }
+
   /// Queues one iteration's kernel on the slot's stream.
   Status launch(Slot& slot, int from, bool withResidual) {
     CUDA_CHECK(cudaSetDevice(slot.device));
@@ -274,31 +266,23 @@ struct System {
     if (slot.rows() > 0) {
       const int warps = int((slot.rows() + kRowsPerWarp - 1) / kRowsPerWarp);
       const int blocks = (warps + kWarpsPerBlock - 1) / kWarpsPerBlock;
-      constexpr int threads = kWarpsPerBlock * kWarpSize;
       double* s = withResidual ? slot.sums.data() : nullptr;
       const int to = 1 - from;
       const float* bIn = slot.b[from].data();
       float* bOut = slot.b[to].data();
+      Status launched;
       switch (precision) {
         case MatrixPrecision::Float:
-          jacobiIteration<float><<<blocks, threads, 0, slot.stream>>>(slot.matrixFloat.data(), slot.rowBegin,
-                                                                      slot.rowEnd, ld, matrixScale, bIn, bOut,
-                                                                      slot.emission.data(), slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<float>);
+          launched = launchIteration(slot, slot.matrixFloat.data(), blocks, bIn, bOut, s);
           break;
         case MatrixPrecision::Half:
-          jacobiIteration<__half><<<blocks, threads, 0, slot.stream>>>(slot.matrixHalf.data(), slot.rowBegin,
-                                                                       slot.rowEnd, ld, matrixScale, bIn, bOut,
-                                                                       slot.emission.data(), slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<__half>);
+          launched = launchIteration(slot, slot.matrixHalf.data(), blocks, bIn, bOut, s);
           break;
         case MatrixPrecision::BFloat16:
-          jacobiIteration<__nv_bfloat16><<<blocks, threads, 0, slot.stream>>>(
-              slot.matrixBf16.data(), slot.rowBegin, slot.rowEnd, ld, matrixScale, bIn, bOut, slot.emission.data(),
-              slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<__nv_bfloat16>);
+          launched = launchIteration(slot, slot.matrixBf16.data(), blocks, bIn, bOut, s);
           break;
       }
+      if (!launched) return launched;
     }
     CUDA_CHECK(cudaEventRecord(slot.computed.get(), slot.stream));
     return {};
@@ -448,15 +432,6 @@ Status iterate(System& system, const JacobiOptions& options, JacobiResult& resul
 }
 
 }  // namespace
-
-const char* matrixPrecisionName(MatrixPrecision precision) {
-  switch (precision) {
-    case MatrixPrecision::Float: return "float";
-    case MatrixPrecision::Half: return "half";
-    case MatrixPrecision::BFloat16: return "bf16";
-  }
-  return "?";
-}
 
 Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const float* rho, const float* emission,
                                          const JacobiOptions& options) {

@@ -40,15 +40,6 @@ std::uint64_t OcclusionTracer::raysTraced() const { return 0; }
 Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh&, int) { return Error{kNotCompiled}; }
 Status OcclusionTracer::traceAny(std::span<const Ray>, std::vector<std::uint8_t>&) { return Error{kNotCompiled}; }
 
-const char* matrixPrecisionName(MatrixPrecision precision) {
-  switch (precision) {
-    case MatrixPrecision::Float: return "float";
-    case MatrixPrecision::Half: return "half";
-    case MatrixPrecision::BFloat16: return "bf16";
-  }
-  return "?";
-}
-
 Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene&, int, std::uint32_t, std::uint32_t, std::uint32_t) {
   return Error{std::string("--device cuda: ") + kNotCompiled + "; use --device cpu"};
 }

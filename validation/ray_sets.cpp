@@ -78,34 +78,40 @@ std::vector<Ray> tiledPrimaryRays(const Camera& camera, int width, int height, i
   return rays;
 }
 
-std::vector<Ray> shadowRays(const TriangleSoup& soup, const std::vector<Ray>& rays,
-                            const std::vector<ReferenceHit>& hits, const Bounds3& target, std::uint64_t seed) {
-  Pcg32 rng(seed, 11);
+namespace {
+
+/// One ray from each hit of `rays`, in order: next(origin, normal) leaving the surface hit.
+template <class Next>
+std::vector<Ray> raysFromHits(const TriangleSoup& soup, const std::vector<Ray>& rays,
+                              const std::vector<ReferenceHit>& hits, const Next& next) {
   std::vector<Ray> out;
   out.reserve(rays.size());
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (hits[i].triangle == kNoReferenceHit) continue;
     Vec3 n;
     const Vec3 o = spawnOrigin(soup, rays[i], hits[i], n);
-    const Vec3 d = target.diagonal();
-    const Vec3 to = target.lower + Vec3(rng.nextFloat() * d.x, rng.nextFloat() * d.y, rng.nextFloat() * d.z);
-    out.push_back({o, 0.0f, to - o, 1.0f - 1e-4f});
+    out.push_back(next(o, n));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Ray> shadowRays(const TriangleSoup& soup, const std::vector<Ray>& rays,
+                            const std::vector<ReferenceHit>& hits, const Bounds3& target, std::uint64_t seed) {
+  Pcg32 rng(seed, 11);
+  return raysFromHits(soup, rays, hits, [&](const Vec3& o, const Vec3&) {
+    const Vec3 d = target.diagonal();
+    const Vec3 to = target.lower + Vec3(rng.nextFloat() * d.x, rng.nextFloat() * d.y, rng.nextFloat() * d.z);
+    return Ray{o, 0.0f, to - o, 1.0f - 1e-4f};
+  });
 }
 
 std::vector<Ray> diffuseRays(const TriangleSoup& soup, const std::vector<Ray>& rays,
                              const std::vector<ReferenceHit>& hits, std::uint64_t seed) {
   Pcg32 rng(seed, 13);
-  std::vector<Ray> out;
-  out.reserve(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    if (hits[i].triangle == kNoReferenceHit) continue;
-    Vec3 n;
-    const Vec3 o = spawnOrigin(soup, rays[i], hits[i], n);
-    out.push_back({o, 0.0f, cosineDirection(n, rng), kInfinity});
-  }
-  return out;
+  return raysFromHits(soup, rays, hits,
+                      [&](const Vec3& o, const Vec3& n) { return Ray{o, 0.0f, cosineDirection(n, rng), kInfinity}; });
 }
 
 std::vector<Ray> hardRays(const TriangleSoup& soup, HardRayKind kind, std::size_t count, std::uint64_t seed) {

@@ -1,5 +1,6 @@
-// Which devices a multi-GPU solve uses. Plain C++ over deviceCount(), so it
-// is built (and tested) without the CUDA back end as well.
+// The plain C++ part of cuda/jacobi.h: which devices a multi-GPU solve uses
+// (over deviceCount()) and the precisions' names, built (and tested) without
+// the CUDA back end as well.
 #include <cstdlib>
 #include <string>
 
@@ -40,6 +41,15 @@ Result<std::vector<int>> selectDevices(int gpus, int forceVirtualGpus) {
   std::vector<int> devices(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) devices[std::size_t(i)] = i;
   return devices;
+}
+
+const char* matrixPrecisionName(MatrixPrecision precision) {
+  switch (precision) {
+    case MatrixPrecision::Float: return "float";
+    case MatrixPrecision::Half: return "half";
+    case MatrixPrecision::BFloat16: return "bf16";
+  }
+  return "?";
 }
 
 }  // namespace penumbra::cuda
