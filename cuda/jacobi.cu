@@ -26,9 +26,27 @@ constexpr int kWarpSize = 32;
 /// every lane's 16-byte load is in bounds and aligned, with no tail loop.
 constexpr std::size_t kColumnPadding = 256;
 
-/// 16 bytes of one row of F as floats.
+__device__ inline float2 toFloat2(__half2 pair) { return __half22float2(pair); }
+__device__ inline float2 toFloat2(__nv_bfloat162 pair) { return __bfloat1622float2(pair); }
+
+/// 16 bytes of one row of F as floats: eight half or bf16 values, converted in pairs.
 template <class T>
-struct Slice;
+struct Slice {
+  static constexpr int kCount = 8;
+  using Pair = std::conditional_t<std::is_same_v<T, __half>, __half2, __nv_bfloat162>;
+  __device__ static void load(const T* p, float (&out)[kCount]) {
+    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
+    const unsigned words[4] = {v.x, v.y, v.z, v.w};
+#pragma unroll
+    for (int k = 0; k < 4; ++k) {
+      Pair h;
+      memcpy(&h, &words[k], sizeof(h));
+      const float2 f = toFloat2(h);
+      out[2 * k] = f.x;
+      out[2 * k + 1] = f.y;
+    }
+  }
+};
 
 template <>
 struct Slice<float> {
@@ -36,40 +54,6 @@ struct Slice<float> {
   __device__ static void load(const float* p, float (&out)[kCount]) {
     const float4 v = __ldcs(reinterpret_cast<const float4*>(p));  // streamed: F is read once per iteration
     out[0] = v.x; out[1] = v.y; out[2] = v.z; out[3] = v.w;
-  }
-};
-
-template <>
-struct Slice<__half> {
-  static constexpr int kCount = 8;
-  __device__ static void load(const __half* p, float (&out)[kCount]) {
-    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
-    const unsigned words[4] = {v.x, v.y, v.z, v.w};
-#pragma unroll
-    for (int k = 0; k < 4; ++k) {
-      __half2 h;
-      memcpy(&h, &words[k], sizeof(h));
-      const float2 f = __half22float2(h);
-      out[2 * k] = f.x;
-      out[2 * k + 1] = f.y;
-    }
-  }
-};
-
-template <>
-struct Slice<__nv_bfloat16> {
-  static constexpr int kCount = 8;
-  __device__ static void load(const __nv_bfloat16* p, float (&out)[kCount]) {
-    const uint4 v = __ldcs(reinterpret_cast<const uint4*>(p));
-    const unsigned words[4] = {v.x, v.y, v.z, v.w};
-#pragma unroll
-    for (int k = 0; k < 4; ++k) {
-      __nv_bfloat162 h;
-      memcpy(&h, &words[k], sizeof(h));
-      const float2 f = __bfloat1622float2(h);
-      out[2 * k] = f.x;
-      out[2 * k + 1] = f.y;
-    }
   }
 };
 
@@ -166,13 +150,26 @@ __global__ void convertMatrix(const float* __restrict__ in, T* __restrict__ out,
   }
 }
 
+constexpr int kConvertThreads = 256;
+
+/// The blocks of `threads` threads of `kernel` that `device` holds at once: a
+/// grid-stride loop's grid that fills the GPU, whatever its multiprocessors.
+template <class Kernel>
+Status fillingGrid(Kernel kernel, int threads, int device, int& blocks) {
+  int multiprocessors = 0, perMultiprocessor = 0;
+  CUDA_CHECK(cudaDeviceGetAttribute(&multiprocessors, cudaDevAttrMultiProcessorCount, device));
+  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perMultiprocessor, kernel, threads, 0));
+  blocks = std::max(1, multiprocessors * perMultiprocessor);
+  return {};
+}
+
 /// One GPU's share of the system: its block of rows of F and the whole of B,
 /// E and rho, padded to ld columns, with its own stream.
 struct Slot {
   int device = 0;
   int rowBegin = 0, rowEnd = 0;
   cudaStream_t stream = nullptr;
-  cudaEvent_t computed = nullptr;  // recorded after this slot's kernel of the current iteration
+  DeviceEvent computed;  // recorded after this slot's kernel of the current iteration
   DeviceBuffer<float> matrixFloat;
   DeviceBuffer<__half> matrixHalf;
   DeviceBuffer<__nv_bfloat16> matrixBf16;
@@ -183,9 +180,8 @@ struct Slot {
   Slot(const Slot&) = delete;
   Slot& operator=(const Slot&) = delete;
   ~Slot() {
-    // The buffers (destroyed after this body) and the stream belong to `device`.
+    // The buffers and the event (released after this body) and the stream belong to `device`.
     CUDA_CHECK_LOG(cudaSetDevice(device));
-    if (computed) CUDA_CHECK_LOG(cudaEventDestroy(computed));
     if (stream) CUDA_CHECK_LOG(cudaStreamDestroy(stream));
   }
   std::size_t rows() const { return std::size_t(rowEnd - rowBegin); }
@@ -222,7 +218,7 @@ struct System {
   Status upload(Slot& slot, const float* f, const float* rhoHost, const float* emissionHost, float scale) {
     CUDA_CHECK(cudaSetDevice(slot.device));
     CUDA_CHECK(cudaStreamCreate(&slot.stream));
-    CUDA_CHECK(cudaEventCreateWithFlags(&slot.computed, cudaEventDisableTiming));
+    if (Status s = slot.computed.create(cudaEventDisableTiming); !s) return s;
     const std::size_t rows = slot.rows();
     if (rows > 0) {
       if (Status s = slot.matrixFloat.allocate(rows * ld); !s) return s;
@@ -230,15 +226,18 @@ struct System {
       CUDA_CHECK(cudaMemcpy2D(slot.matrixFloat.data(), ld * sizeof(float), f + std::size_t(slot.rowBegin) * n,
                               n * sizeof(float), n * sizeof(float), rows, cudaMemcpyHostToDevice));
       if (precision != MatrixPrecision::Float) {
-        const int blocks = 132 * 8;
+        int blocks = 0;
         if (precision == MatrixPrecision::Half) {
           if (Status s = slot.matrixHalf.allocate(rows * ld); !s) return s;
-          convertMatrix<__half><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixHalf.data(), rows * ld, scale);
+          if (Status s = fillingGrid(convertMatrix<__half>, kConvertThreads, slot.device, blocks); !s) return s;
+          convertMatrix<__half><<<blocks, kConvertThreads>>>(slot.matrixFloat.data(), slot.matrixHalf.data(),
+                                                             rows * ld, scale);
           CUDA_CHECK_LAUNCH(convertMatrix<__half>);
         } else {
           if (Status s = slot.matrixBf16.allocate(rows * ld); !s) return s;
-          convertMatrix<__nv_bfloat16><<<blocks, 256>>>(slot.matrixFloat.data(), slot.matrixBf16.data(), rows * ld,
-                                                        scale);
+          if (Status s = fillingGrid(convertMatrix<__nv_bfloat16>, kConvertThreads, slot.device, blocks); !s) return s;
+          convertMatrix<__nv_bfloat16><<<blocks, kConvertThreads>>>(slot.matrixFloat.data(), slot.matrixBf16.data(),
+                                                                    rows * ld, scale);
           CUDA_CHECK_LAUNCH(convertMatrix<__nv_bfloat16>);
         }
         CUDA_CHECK(cudaDeviceSynchronize());
@@ -252,6 +251,14 @@ struct System {
     return slot.sums.allocate(2);
   }
 
+  template <class T>
+  Status launchIteration(Slot& slot, const T* matrix, int blocks, const float* bIn, float* bOut, double* sums) {
+    jacobiIteration<T><<<blocks, kWarpsPerBlock * kWarpSize, 0, slot.stream>>>(
+        matrix, slot.rowBegin, slot.rowEnd, ld, matrixScale, bIn, bOut, slot.emission.data(), slot.rho.data(), sums);
+    CUDA_CHECK_LAUNCH(jacobiIteration<T>);
+    return {};
+  }
+
   /// Queues one iteration's kernel on the slot's stream.
   Status launch(Slot& slot, int from, bool withResidual) {
     CUDA_CHECK(cudaSetDevice(slot.device));
@@ -259,33 +266,25 @@ struct System {
     if (slot.rows() > 0) {
       const int warps = int((slot.rows() + kRowsPerWarp - 1) / kRowsPerWarp);
       const int blocks = (warps + kWarpsPerBlock - 1) / kWarpsPerBlock;
-      constexpr int threads = kWarpsPerBlock * kWarpSize;
       double* s = withResidual ? slot.sums.data() : nullptr;
       const int to = 1 - from;
       const float* bIn = slot.b[from].data();
       float* bOut = slot.b[to].data();
+      Status launched;
       switch (precision) {
         case MatrixPrecision::Float:
-          jacobiIteration<float><<<blocks, threads, 0, slot.stream>>>(slot.matrixFloat.data(), slot.rowBegin,
-                                                                      slot.rowEnd, ld, matrixScale, bIn, bOut,
-                                                                      slot.emission.data(), slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<float>);
+          launched = launchIteration(slot, slot.matrixFloat.data(), blocks, bIn, bOut, s);
           break;
         case MatrixPrecision::Half:
-          jacobiIteration<__half><<<blocks, threads, 0, slot.stream>>>(slot.matrixHalf.data(), slot.rowBegin,
-                                                                       slot.rowEnd, ld, matrixScale, bIn, bOut,
-                                                                       slot.emission.data(), slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<__half>);
+          launched = launchIteration(slot, slot.matrixHalf.data(), blocks, bIn, bOut, s);
           break;
         case MatrixPrecision::BFloat16:
-          jacobiIteration<__nv_bfloat16><<<blocks, threads, 0, slot.stream>>>(
-              slot.matrixBf16.data(), slot.rowBegin, slot.rowEnd, ld, matrixScale, bIn, bOut, slot.emission.data(),
-              slot.rho.data(), s);
-          CUDA_CHECK_LAUNCH(jacobiIteration<__nv_bfloat16>);
+          launched = launchIteration(slot, slot.matrixBf16.data(), blocks, bIn, bOut, s);
           break;
       }
+      if (!launched) return launched;
     }
-    CUDA_CHECK(cudaEventRecord(slot.computed, slot.stream));
+    CUDA_CHECK(cudaEventRecord(slot.computed.get(), slot.stream));
     return {};
   }
 
@@ -363,7 +362,7 @@ struct System {
       CUDA_CHECK(cudaSetDevice(target->device));
       for (const auto& source : slots) {
         if (source == target || source->rows() == 0) continue;
-        CUDA_CHECK(cudaStreamWaitEvent(target->stream, source->computed, 0));
+        CUDA_CHECK(cudaStreamWaitEvent(target->stream, source->computed.get(), 0));
         for (int c = 0; c < 3; ++c) {
           const std::size_t at = std::size_t(c) * ld + std::size_t(source->rowBegin);
           CUDA_CHECK(cudaMemcpyPeerAsync(target->b[to].data() + at, target->device, source->b[to].data() + at,
@@ -434,15 +433,6 @@ Status iterate(System& system, const JacobiOptions& options, JacobiResult& resul
 
 }  // namespace
 
-const char* matrixPrecisionName(MatrixPrecision precision) {
-  switch (precision) {
-    case MatrixPrecision::Float: return "float";
-    case MatrixPrecision::Half: return "half";
-    case MatrixPrecision::BFloat16: return "bf16";
-  }
-  return "?";
-}
-
 Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const float* rho, const float* emission,
                                          const JacobiOptions& options) {
   if (n == 0) return Error{"solveJacobiOnDevice: empty system"};
@@ -479,24 +469,22 @@ Result<JacobiResult> solveJacobiOnDevice(const float* f, std::size_t n, const fl
   // event and it waits for theirs before its stop event.
   Slot& first = *system.slots.front();
   CUDA_CHECK(cudaSetDevice(first.device));
-  cudaEvent_t start = nullptr, stop = nullptr;
-  CUDA_CHECK(cudaEventCreate(&start));
-  CUDA_CHECK(cudaEventCreate(&stop));
-  CUDA_CHECK(cudaEventRecord(start, first.stream));
+  DeviceEvent start, stop;
+  if (Status s = start.create(); !s) return s.error();
+  if (Status s = stop.create(); !s) return s.error();
+  CUDA_CHECK(cudaEventRecord(start.get(), first.stream));
   for (const auto& slot : system.slots) {
     CUDA_CHECK(cudaSetDevice(slot->device));
-    CUDA_CHECK(cudaStreamWaitEvent(slot->stream, start, 0));
+    CUDA_CHECK(cudaStreamWaitEvent(slot->stream, start.get(), 0));
   }
   int current = 0;
   const Status failure = iterate(system, options, result, current);
   CUDA_CHECK(cudaSetDevice(first.device));
-  for (const auto& slot : system.slots) CUDA_CHECK(cudaStreamWaitEvent(first.stream, slot->computed, 0));
-  CUDA_CHECK(cudaEventRecord(stop, first.stream));
-  CUDA_CHECK(cudaEventSynchronize(stop));
+  for (const auto& slot : system.slots) CUDA_CHECK(cudaStreamWaitEvent(first.stream, slot->computed.get(), 0));
+  CUDA_CHECK(cudaEventRecord(stop.get(), first.stream));
+  CUDA_CHECK(cudaEventSynchronize(stop.get()));
   float ms = 0.0f;
-  CUDA_CHECK(cudaEventElapsedTime(&ms, start, stop));
-  CUDA_CHECK(cudaEventDestroy(start));
-  CUDA_CHECK(cudaEventDestroy(stop));
+  CUDA_CHECK(cudaEventElapsedTime(&ms, start.get(), stop.get()));
   if (!failure) return failure.error();
   result.msPerIteration = double(ms) / double(result.iterations + 1);  // the last launch ran too
 

@@ -12,13 +12,13 @@
 #include <gtest/gtest.h>
 
 #include "cuda/bvh_traverse.h"
-#include "cuda/hit_compare.h"
-#include "cuda/ray_sets.h"
-#include "cuda/test_scenes.h"
 #include "embree_reference.h"
 #include "engine/diagnostics.h"
 #include "engine/rng.h"
 #include "engine/scene_loader.h"
+#include "validation/hit_compare.h"
+#include "validation/ray_sets.h"
+#include "validation/test_scenes.h"
 
 namespace penumbra::cuda {
 namespace {
@@ -55,7 +55,8 @@ bool triangleHit(const Ray& ray, const Vec3& a, const Vec3& b, const Vec3& c, fl
 TEST(GpuBvh, RayLeavingATrianglesPlaneMissesIt) {
   // A ray from just above the Cornell box's floor (y = 1e-7), going up: its
   // true distance to the plane y = 0 is negative, but the float sum rounds it
-  // to +8.8e-6 (the ray the 8-wide layout's looser boxes let reach the floor).
+  // to +8.8e-6 (found by the since removed 8-wide layout, whose looser boxes
+  // let it reach the floor).
   const Ray up{Vec3(434.204742f, 1.00000008e-07f, 368.608521f), 0.0f, Vec3(-0.271476686f, 0.174909338f, -0.946418047f)};
   const Vec3 a(552.8f, 0, 0), b(0, 0, 559.2f), c(549.6f, 0, 559.2f);  // the floor's triangle under the origin
   float t = 0.0f;
@@ -223,7 +224,7 @@ HitComparison occlusionAgainstEmbree(const EmbreeScene& embree, const TriangleSo
 
 /// Primary, shadow, diffuse and hard rays on `scene`, GPU layout against
 /// Embree. Every mismatch must be a tie, a rounding tie or Embree's error as
-/// the double-precision arbiter (cuda/exact_reference.h) decides it.
+/// the double-precision arbiter (validation/exact_reference.h) decides it.
 void expectAgreesWithEmbree(const Scene& scene, int imageSize, std::size_t hardCount) {
   const TriangleSoup soup = flattenScene(scene);
   ASSERT_EQ(soup.size(), scene.uniqueTriangleCount());
