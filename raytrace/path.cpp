@@ -1,9 +1,11 @@
 // The reference path tracer: unbiased Monte Carlo estimates of the rendering
 // equation over the same materials as the Whitted tracer. Lambertian
 // diffuse, the normalised Phong lobe, mirrors and smooth dielectrics; next-
-// event estimation towards emissive triangles combined with BSDF sampling by
-// multiple importance sampling (Veach's power heuristic); Russian roulette
-// once a path's throughput falls below one.
+// event estimation (shading/light_sampling.h, shared with the other
+// integrators) towards every delta light and one point on the area lights,
+// the latter combined with BSDF sampling by multiple importance sampling
+// (Veach's power heuristic); Russian roulette once a path's throughput falls
+// below one.
 //
 //   setting       meaning here
 //   spp           paths per pixel, stratified at the film
@@ -13,15 +15,13 @@
 // Each hit chooses one lobe in proportion to its reflectance, so the
 // estimator stays unbiased for any mix. The smooth lobes (mirror, dielectric)
 // are deltas: light sampling can not find them, so emission seen after them
-// counts in full. Emissive analytic shapes are not in the light table: paths
-// find them by BSDF sampling alone (weight 1), which is still unbiased.
-// Shadow rays are blocked by glass: light through glass arrives by paths.
+// counts in full. Shadow rays are blocked by glass: light through glass
+// arrives by paths.
 #include <algorithm>
-#include <unordered_map>
 
-#include "engine/polygon_triangulate.h"
 #include "engine/rng.h"
 #include "engine/sampling.h"
+#include "raytrace/area_lights.h"
 #include "raytrace/camera_sample.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/integrator.h"
@@ -36,16 +36,6 @@ namespace {
 
 /// Bounces before Russian roulette may end a path.
 constexpr int kRouletteStart = 3;
-
-struct Emitter {
-  Vec3 p0, e1, e2, n;
-  float area;
-  Rgb radiance;
-};
-
-std::uint64_t emitterKey(SurfaceKind kind, std::uint32_t object, std::uint32_t primitive) {
-  return (std::uint64_t(kind) << 62) | (std::uint64_t(object) << 32) | primitive;
-}
 
 /// The direction `local` (z-up) around unit n.
 Vec3 toWorld(const Vec3& local, const Vec3& n) {
@@ -63,61 +53,12 @@ class PathIntegrator final : public Integrator {
  private:
   Rgb tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit, Pcg32& rng,
                 RayCounters& rays) const;
-  /// Solid-angle density with which light sampling from ref picks the point of h.
-  float lightPdf(const SurfaceHit& h, const Vec3& ref) const;
-
-  std::vector<Emitter> emitters_;
-  std::vector<float> cdf_;
-  std::unordered_map<std::uint64_t, std::uint32_t> emitterOf_;
 };
 
 Status PathIntegrator::prepare(const RenderContext& context, Stats& stats) {
-  const Scene& scene = *context.scene;
-  auto add = [&](std::uint64_t key, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, const Rgb& le) {
-    const float area = 0.5f * glm::length(glm::cross(b - a, c - a));
-    if (!(area > 0.0f)) return;
-    emitterOf_[key] = std::uint32_t(emitters_.size());
-    emitters_.push_back({a, b - a, c - a, n, area, le});
-  };
-  for (std::size_t i = 0; i < scene.meshInstances.size(); ++i) {
-    const MeshInstance& mi = scene.meshInstances[i];
-    const TriangleMesh& mesh = scene.meshes[mi.mesh];
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-      const MaterialId id = mesh.faceMaterials.empty() ? mi.material : mesh.faceMaterials[t];
-      if (!scene.materials[id].isEmissive()) continue;
-      const Vec3 a = mi.worldFromObject.point(mesh.positions[mesh.indices[3 * t]]);
-      const Vec3 b = mi.worldFromObject.point(mesh.positions[mesh.indices[3 * t + 1]]);
-      const Vec3 c = mi.worldFromObject.point(mesh.positions[mesh.indices[3 * t + 2]]);
-      const Vec3 objectNormal = glm::cross(mesh.positions[mesh.indices[3 * t + 1]] - mesh.positions[mesh.indices[3 * t]],
-                                           mesh.positions[mesh.indices[3 * t + 2]] - mesh.positions[mesh.indices[3 * t]]);
-      add(emitterKey(SurfaceKind::Mesh, std::uint32_t(i), std::uint32_t(t)), a, b, c,
-          glm::normalize(mi.worldFromObject.normal(objectNormal)), scene.materials[id].emission);
-    }
-  }
-  for (std::size_t i = 0; i < scene.polygons.size(); ++i) {
-    const Polygon& polygon = scene.polygons[i];
-    if (!scene.materials[polygon.material].isEmissive() || polygon.vertices.size() < 3) continue;
-    std::uint32_t t = 0;
-    for (const TriangleIndices& tri : triangulatePolygon(polygon.vertices))
-      add(emitterKey(SurfaceKind::Polygon, std::uint32_t(i), t++), polygon.vertices[tri[0]], polygon.vertices[tri[1]],
-          polygon.vertices[tri[2]], polygon.normal(), scene.materials[polygon.material].emission);
-  }
-  std::vector<float> weights;
-  for (const Emitter& e : emitters_) weights.push_back(maxComponent(e.radiance) * e.area);
-  if (!emitters_.empty()) cdf_ = buildCdf(weights);
-  stats.set("path.emitter_triangles", std::int64_t(emitters_.size()));
+  stats.set("path.emitter_triangles", std::int64_t(context.areaLights->triangleCount()));
+  stats.set("path.emitter_shapes", std::int64_t(context.areaLights->size() - context.areaLights->triangleCount()));
   return {};
-}
-
-float PathIntegrator::lightPdf(const SurfaceHit& h, const Vec3& ref) const {
-  const auto it = emitterOf_.find(emitterKey(h.kind, h.object, h.primitive));
-  if (it == emitterOf_.end()) return 0.0f;
-  const Emitter& e = emitters_[it->second];
-  const Vec3 d = h.p - ref;
-  const float d2 = glm::dot(d, d);
-  const float cosLight = std::abs(glm::dot(e.n, d)) / std::sqrt(d2);
-  if (cosLight <= 0.0f) return 0.0f;
-  return (cdf_[it->second + 1] - cdf_[it->second]) / e.area * d2 / cosLight;
 }
 
 void PathIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const {
@@ -144,6 +85,14 @@ void PathIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const 
 Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit, Pcg32& rng,
                               RayCounters& rays) const {
   const EmbreeScene& embree = *context.embree;
+  const AreaLights& areaLights = *context.areaLights;
+  const Lights& lights = context.scene->lights;
+  const DeltaLightView delta{lights.points.data(),          lights.spots.data(),
+                             lights.directionals.data(),    std::uint32_t(lights.points.size()),
+                             std::uint32_t(lights.spots.size()), std::uint32_t(lights.directionals.size())};
+  const auto sampleArea = [&areaLights](const Vec3& p, float uSelect, Vec2 uPoint, AreaLightSample& out) {
+    return areaLights.sample(p, uSelect, uPoint, out);
+  };
   const std::vector<Material>& materials = context.scene->materials;
   const int maxDepth = context.settings.maxDepth;
   Rgb radiance(0.0f), beta(1.0f);
@@ -168,7 +117,7 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
       beta *= Rgb(std::exp(-sigma.x * distance), std::exp(-sigma.y * distance), std::exp(-sigma.z * distance));
     }
     if (h.frontFace && m.isEmissive()) {
-      const float w = specular ? 1.0f : powerHeuristic(1, bsdfPdf, 1, lightPdf(h, lastPoint));
+      const float w = specular ? 1.0f : powerHeuristic(1, bsdfPdf, 1, areaLights.pdf(h, lastPoint));
       radiance += beta * m.emission * w;
     }
     if (depth >= maxDepth) break;
@@ -201,27 +150,24 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
       return pdf;
     };
 
-    // Next-event estimation on the smooth lobes.
-    if (qSmooth > 0.0f && !emitters_.empty() && cosO > 0.0f) {
-      const Distribution1DView dist{cdf_.data(), int(emitters_.size()), 1.0f};
-      float select;
-      const Emitter& e = emitters_[std::size_t(dist.sample(rng.nextFloat(), select))];
-      const float ux = rng.nextFloat(), uy = rng.nextFloat();
-      const Vec3 b = sampleUniformTriangle(Vec2(ux, uy));
-      const Vec3 p = e.p0 + b.y * e.e1 + b.z * e.e2;
-      const Vec3 toLight = p - h.p;
-      const float d2 = glm::dot(toLight, toLight);
-      const Vec3 wi = toLight / std::sqrt(d2);
-      const float cosLight = -glm::dot(e.n, wi);
-      const float cosSurface = glm::dot(n, wi);
-      if (cosLight > 0.0f && cosSurface > 0.0f && glm::dot(ng, wi) > 0.0f) {
-        const float pdfLight = select / e.area * d2 / cosLight;
-        const Vec3 origin = offsetRayOrigin(h.p, h.pError, h.ng, wi);
+    // Next-event estimation on the smooth lobes: every delta light, and one
+    // area-light sample weighed against BSDF sampling.
+    if (qSmooth > 0.0f && cosO > 0.0f) {
+      const auto reflected = [&](const Vec3& wi) { return reflectedLight(local, n, ng, wo, wi); };
+      const auto unblocked = [&](const LightContribution& c) {
+        if (!worthTracing(c)) return false;
         ++rays.shadow;
-        if (!embree.occluded(shadowRay(origin, p, true))) {
-          const Rgb f = phongBrdf(local, n, wo, wi);
-          radiance += beta * f * e.radiance * (cosSurface / pdfLight * powerHeuristic(1, pdfLight, 1, smoothPdf(wi)));
-        }
+        return !embree.occluded(shadowRay(offsetRayOrigin(h.p, h.pError, h.ng, c.wi), c.target, c.towardsPoint));
+      };
+      for (std::uint32_t k = 0; k < delta.count(); ++k) {
+        const LightContribution c = sampleDeltaLight(delta, k, h.p, reflected);
+        if (unblocked(c)) radiance += beta * c.contribution;
+      }
+      if (!areaLights.empty()) {
+        const float uSelect = rng.nextFloat();
+        const float ux = rng.nextFloat(), uy = rng.nextFloat();
+        const LightContribution c = sampleAreaLightSlot(sampleArea, h.p, uSelect, Vec2(ux, uy), 1, reflected);
+        if (unblocked(c)) radiance += beta * c.contribution * powerHeuristic(1, c.pdf, 1, smoothPdf(c.wi));
       }
     }
 

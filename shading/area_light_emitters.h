@@ -19,8 +19,19 @@
 
 namespace penumbra {
 
+/// Where an emitter comes from, for finding the emitter a ray has hit: a
+/// triangle of a mesh instance or of a polygon's triangulation (in
+/// triangulatePolygon's order), or an analytic shape.
+enum class EmitterOrigin : std::uint8_t { MeshTriangle, PolygonTriangle, Shape };
+struct EmitterSource {
+  EmitterOrigin origin;
+  std::uint32_t object;     // index into Scene::meshInstances, Scene::polygons or Scene::shapes
+  std::uint32_t primitive;  // the triangle; 0 for shapes
+};
+
 struct AreaEmitterSet {
   std::vector<AreaEmitter> emitters;
+  std::vector<EmitterSource> sources;  // parallel to emitters (host only: the GPU never asks)
   std::vector<float> cdf;  // by emitted power
   float totalWeight = 0.0f;
   Rgb totalPower{0.0f};    // W per channel (pi L_e A for each one-sided emitter)
@@ -46,12 +57,13 @@ inline float worldShapeArea(const Shape& shape, const Transform& worldFromObject
   return objectArea * sum / 16.0f;
 }
 
-inline void addTriangleEmitter(std::vector<AreaEmitter>& out, const Vec3& p0, const Vec3& p1, const Vec3& p2,
-                               const Vec3& frontNormal, const Rgb& radiance) {
+inline void addTriangleEmitter(AreaEmitterSet& set, EmitterSource source, const Vec3& p0, const Vec3& p1,
+                               const Vec3& p2, const Vec3& frontNormal, const Rgb& radiance) {
   const Vec3 e1 = p1 - p0, e2 = p2 - p0;
   const float area = 0.5f * glm::length(glm::cross(e1, e2));
   if (!(area > 0.0f) || !isFinite(frontNormal)) return;  // slivers emit nothing and can not be sampled
-  out.push_back({radiance, p0, e1, e2, frontNormal, area, kTriangleEmitter});
+  set.emitters.push_back({radiance, p0, e1, e2, frontNormal, area, kTriangleEmitter});
+  set.sources.push_back(source);
 }
 
 }  // namespace detail
@@ -61,7 +73,8 @@ inline AreaEmitterSet gatherAreaEmitters(const Scene& scene) {
   const std::vector<Material>& materials = scene.materials;
   auto emissive = [&](MaterialId id) { return id < materials.size() && materials[id].isEmissive(); };
 
-  for (const MeshInstance& mi : scene.meshInstances) {
+  for (std::size_t i = 0; i < scene.meshInstances.size(); ++i) {
+    const MeshInstance& mi = scene.meshInstances[i];
     if (mi.mesh >= scene.meshes.size()) continue;
     const TriangleMesh& mesh = scene.meshes[mi.mesh];
     const bool identity = mi.worldFromObject.isIdentity();
@@ -75,19 +88,23 @@ inline AreaEmitterSet gatherAreaEmitters(const Scene& scene) {
       // winding's normal through M^-T.
       const Vec3 objectNormal = glm::cross(b - a, c - a);
       const Vec3 n = glm::normalize(identity ? objectNormal : mi.worldFromObject.normal(objectNormal));
-      if (identity) detail::addTriangleEmitter(set.emitters, a, b, c, n, materials[id].emission);
+      const EmitterSource source{EmitterOrigin::MeshTriangle, std::uint32_t(i), std::uint32_t(t)};
+      if (identity) detail::addTriangleEmitter(set, source, a, b, c, n, materials[id].emission);
       else
-        detail::addTriangleEmitter(set.emitters, mi.worldFromObject.point(a), mi.worldFromObject.point(b),
+        detail::addTriangleEmitter(set, source, mi.worldFromObject.point(a), mi.worldFromObject.point(b),
                                    mi.worldFromObject.point(c), n, materials[id].emission);
     }
   }
 
-  for (const Polygon& polygon : scene.polygons) {
+  for (std::size_t i = 0; i < scene.polygons.size(); ++i) {
+    const Polygon& polygon = scene.polygons[i];
     if (!emissive(polygon.material) || polygon.vertices.size() < 3) continue;
     const Vec3 n = polygon.normal();
+    std::uint32_t t = 0;
     for (const TriangleIndices& tri : triangulatePolygon(polygon.vertices))
-      detail::addTriangleEmitter(set.emitters, polygon.vertices[tri[0]], polygon.vertices[tri[1]],
-                                 polygon.vertices[tri[2]], n, materials[polygon.material].emission);
+      detail::addTriangleEmitter(set, {EmitterOrigin::PolygonTriangle, std::uint32_t(i), t++}, polygon.vertices[tri[0]],
+                                 polygon.vertices[tri[1]], polygon.vertices[tri[2]], n,
+                                 materials[polygon.material].emission);
   }
 
   for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
@@ -99,7 +116,9 @@ inline AreaEmitterSet gatherAreaEmitters(const Scene& scene) {
     }
     const AreaEmitter e{materials[s.material].emission, Vec3(0.0f), Vec3(0.0f), Vec3(0.0f), Vec3(0.0f),
                         detail::worldShapeArea(s.shape, s.worldFromObject), std::uint32_t(i)};
-    if (e.area > 0.0f && std::isfinite(e.area)) set.emitters.push_back(e);
+    if (!(e.area > 0.0f && std::isfinite(e.area))) continue;
+    set.emitters.push_back(e);
+    set.sources.push_back({EmitterOrigin::Shape, std::uint32_t(i), 0});
   }
 
   std::vector<float> weights;

@@ -105,4 +105,34 @@ PN_HOST_DEVICE inline bool sampleAreaEmitters(const AreaEmitterView& lights, con
   return std::isfinite(out.pdf) && out.pdf > 0.0f;
 }
 
+/// The density, per unit solid angle at ref and with the emitter's selection,
+/// with which sampleAreaEmitters picks point p of emitter `index` (its
+/// unit outward normal there is `normal`; triangles use their own): what
+/// multiple importance sampling weighs a hit on an emitter with.
+template <class ShapeAt>
+PN_HOST_DEVICE inline float areaEmitterPdf(const AreaEmitterView& lights, const ShapeAt& shapeAt, std::uint32_t index,
+                                           const Vec3& p, Vec3 normal, const Vec3& ref) {
+  const AreaEmitter& e = lights.emitters[index];
+  float pdfArea;
+  if (e.shape == kTriangleEmitter) {
+    normal = e.n;
+    pdfArea = 1.0f / e.area;
+  } else {
+    // sampleShapeArea is uniform by the object's area; under a stretching
+    // transform its density divides by the local area scale, as sampled.
+    const EmitterShape s = shapeAt(e.shape);
+    pdfArea = 1.0f / shapeArea(*s.shape);
+    if (!s.identity) {
+      const Vec3 objectNormal = glm::normalize(glm::transpose(Mat3(s.worldFromObject->m)) * normal);
+      pdfArea /= s.worldFromObject->areaScale(objectNormal);
+    }
+  }
+  const Vec3 toRef = ref - p;
+  const float distanceSquared = glm::dot(toRef, toRef);
+  const float cosLight = glm::dot(normal, toRef) / std::sqrt(distanceSquared);
+  if (!(cosLight > 0.0f)) return 0.0f;
+  const Distribution1DView choice{lights.cdf, int(lights.count), lights.totalWeight};
+  return choice.probability(int(index)) * pdfArea * distanceSquared / cosLight;
+}
+
 }  // namespace penumbra

@@ -1,7 +1,7 @@
 #pragma once
-// Light sampling, written once for every integrator that lights a point light
-// by light (raycast, Whitted and the hybrid's specular part on the CPU, the
-// GPU wavefront stage): a shaded point sees its lights in one fixed order of
+// Light sampling, written once for every integrator of both back ends
+// (raycast, Whitted, path and the hybrid on the CPU, the GPU wavefront
+// stage), as pbrt-v4 writes SampleLd once: a shaded point sees its lights in one fixed order of
 // slots, one per point, spot and directional light and then one per
 // area-light sample, and each slot gives the light's unshadowed contribution
 // f cos(theta) L / pdf with the shadow ray that decides whether it arrives.
@@ -47,6 +47,7 @@ struct LightContribution {
   Vec3 target;        // the point aimed at, or wi for a distant light (shadowRay's target)
   bool towardsPoint;  // target is a point
   Rgb contribution;   // f cos(theta) L / pdf
+  float pdf;          // per unit solid angle, for MIS; 0 for a delta light, which no other strategy can find
 };
 
 /// Whether a contribution is worth a shadow ray: positive in some channel (NaN is not).
@@ -71,7 +72,7 @@ PN_HOST_DEVICE inline LightContribution sampleDeltaLight(const DeltaLightView& l
     const Vec3 toLight = light.position - p;
     const float d2 = glm::dot(toLight, toLight);
     const Vec3 wi = toLight / std::sqrt(d2);
-    return {wi, light.position, true, reflected(wi) * light.intensity / d2};
+    return {wi, light.position, true, reflected(wi) * light.intensity / d2, 0.0f};
   }
   k -= lights.pointCount;
   if (k < lights.spotCount) {
@@ -80,12 +81,12 @@ PN_HOST_DEVICE inline LightContribution sampleDeltaLight(const DeltaLightView& l
     const float d2 = glm::dot(toLight, toLight);
     const Vec3 wi = toLight / std::sqrt(d2);
     const float falloff = spotFalloff(light, glm::dot(light.direction, -wi));
-    if (falloff <= 0.0f) return {wi, light.position, true, Rgb(0.0f)};
-    return {wi, light.position, true, reflected(wi) * light.intensity * (falloff / d2)};
+    if (falloff <= 0.0f) return {wi, light.position, true, Rgb(0.0f), 0.0f};
+    return {wi, light.position, true, reflected(wi) * light.intensity * (falloff / d2), 0.0f};
   }
   const DirectionalLight& light = lights.directionals[k - lights.spotCount];
   const Vec3 wi = -light.direction;
-  return {wi, wi, false, reflected(wi) * light.irradiance};
+  return {wi, wi, false, reflected(wi) * light.irradiance, 0.0f};
 }
 
 /// One of `samples` area-light samples at p, drawn with uSelect and uPoint
@@ -95,10 +96,10 @@ template <class SampleArea, class Reflected>
 PN_HOST_DEVICE inline LightContribution sampleAreaLightSlot(const SampleArea& sampleArea, const Vec3& p, float uSelect,
                                                             Vec2 uPoint, int samples, const Reflected& reflected) {
   AreaLightSample ls;
-  if (!sampleArea(p, uSelect, uPoint, ls)) return {Vec3(0.0f), p, true, Rgb(0.0f)};
+  if (!sampleArea(p, uSelect, uPoint, ls)) return {Vec3(0.0f), p, true, Rgb(0.0f), 0.0f};
   const Vec3 wi = glm::normalize(ls.p - p);
   const float perSample = 1.0f / float(samples);
-  return {wi, ls.p, true, reflected(wi) * ls.radiance * (perSample / ls.pdf)};
+  return {wi, ls.p, true, reflected(wi) * ls.radiance * (perSample / ls.pdf), ls.pdf};
 }
 
 }  // namespace penumbra

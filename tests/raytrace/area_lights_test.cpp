@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "engine/rng.h"
+#include "raytrace/embree_scene.h"
 #include "raytrace/lambert.h"
 #include "raytrace/test_scenes.h"
 
@@ -168,6 +169,55 @@ TEST(AreaLights, SamplesAreTheSharedSamplersBits) {
     ASSERT_EQ(a.emitter, b.emitter) << i;
   }
   EXPECT_GT(sampled, 50000);
+}
+
+/// The density pdf() gives the hit that a ray towards a sample finds, over
+/// the sample's own: MIS weighs the two strategies with these.
+void expectPdfOfHitsMatchesSamples(const Scene& scene, const Vec3& ref, int samples, int& compared) {
+  const AreaLights lights = AreaLights::build(scene);
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  ASSERT_TRUE(embree.ok());
+  Pcg32 rng(7, 1);
+  for (int i = 0; i < samples; ++i) {
+    AreaLightSample s;
+    if (!lights.sample(ref, rng.nextFloat(), Vec2(rng.nextFloat(), rng.nextFloat()), s)) continue;
+    const Ray ray{ref, 0.0f, s.p - ref, 1.0001f};
+    RayHit hit;
+    ASSERT_TRUE(embree.value()->intersect(ray, hit));
+    const SurfaceHit h = embree.value()->surface(ray, hit);
+    if (glm::length(h.p - s.p) > 1e-4f * glm::length(s.p - ref)) continue;  // another emitter (or a box edge) in the way
+    // Near a silhouette the density is 1 / cos of a grazing angle, and the
+    // hit's float normal moves it by more than the tolerance.
+    if (glm::dot(s.n, glm::normalize(ref - s.p)) < 0.2f) continue;
+    EXPECT_NEAR(lights.pdf(h, ref), s.pdf, 2e-3f * s.pdf) << "sample " << i << " of emitter " << s.emitter;
+    ++compared;
+  }
+}
+
+TEST(AreaLights, PdfOfAHitOnAnEmitterIsTheDensityItWasSampledWith) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f)));
+  addShape(scene, Sphere{Vec3(2, 1.5f, 0), 0.3f}, addEmitter(scene, "ball", Rgb(1, 8, 2)));
+  // An ellipsoid: the density divides by the transform's local area scale.
+  addShape(scene, Sphere{Vec3(0), 1.0f}, addEmitter(scene, "egg", Rgb(3.0f)),
+           Transform::translate(Vec3(-2, 1.5f, 0.5f)) * Transform::scale(Vec3(0.2f, 0.6f, 0.35f)));
+  addShape(scene, Box{Vec3(0.5f, 3, 1), Vec3(1, 3.5f, 2)}, addEmitter(scene, "box", Rgb(2.0f)));
+  int compared = 0;
+  for (const Vec3& ref : {Vec3(0), Vec3(0.3f, -1, 2), Vec3(-4, 0.5f, -1)}) expectPdfOfHitsMatchesSamples(scene, ref, 400, compared);
+  EXPECT_GT(compared, 600);
+}
+
+TEST(AreaLights, PdfIsZeroOffTheEmitters) {
+  Scene scene;
+  addPolygon(scene, kCeilingLight, addEmitter(scene, "lamp", Rgb(5.0f)));
+  addPolygon(scene, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, addDiffuse(scene, "floor", Rgb(0.5f)));
+  const AreaLights lights = AreaLights::build(scene);
+  Result<std::unique_ptr<EmbreeScene>> embree = EmbreeScene::build(scene);
+  ASSERT_TRUE(embree.ok());
+  const Ray down{Vec3(1.5f, 1, 0), 0.0f, Vec3(0, -1, 0), kInfinity};
+  RayHit hit;
+  ASSERT_TRUE(embree.value()->intersect(down, hit));
+  EXPECT_EQ(lights.pdf(embree.value()->surface(down, hit), down.origin), 0.0f);
 }
 
 }  // namespace

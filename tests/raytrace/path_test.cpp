@@ -1,9 +1,12 @@
 // The path tracer against closed forms: the white furnace L_e / (1 - rho),
 // the 1/sqrt(spp) fall of its error, and (with the dielectric code and
-// EmbreeScene queries alone) the paraxial focus of a glass ball lens.
+// EmbreeScene queries alone) the paraxial focus of a glass ball lens; and
+// its direct light against the raycast integrator's, for every light kind.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "raytrace/embree_scene.h"
@@ -101,6 +104,67 @@ TEST(Path, ErrorFallsAsOneOverSquareRootOfSpp) {
   double sxy = 0, sxx = 0;
   for (std::size_t i = 0; i < xs.size(); ++i) sxy += (xs[i] - mx) * (ys[i] - my), sxx += (xs[i] - mx) * (xs[i] - mx);
   EXPECT_NEAR(sxy / sxx, -0.5, 0.08);
+}
+
+/// A grey floor (y = 0) seen from above at an angle, lit by what `light`
+/// adds, with nothing else in view: rendered by `integrator` with direct
+/// light only (path: one bounce).
+Scene litFloor(const std::string& integrator, const std::function<void(Scene&)>& light) {
+  Scene scene;
+  addPolygon(scene, {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, addDiffuse(scene, "floor", Rgb(0.6f)));
+  light(scene);
+  scene.camera = lookingAt(Vec3(0, 4, 4), Vec3(0, 0, 0), Vec3(0, 1, 0), 50.0f, 24, 24);
+  scene.render.integrator = integrator;
+  scene.render.spp = integrator == "path" ? 256 : 64;
+  scene.render.lightSamples = 16;
+  scene.render.maxDepth = integrator == "path" ? 1 : 0;
+  scene.render.filter = FilterKind::Box;
+  scene.render.filterRadius = 0.5f;
+  return scene;
+}
+
+/// The mean relative difference of the two images' luminance over the pixels
+/// where the reference is lit.
+double meanRelativeDifference(const Image& a, const Image& reference) {
+  double sum = 0.0, sumReference = 0.0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      sum += a.at(x, y).y;
+      sumReference += reference.at(x, y).y;
+    }
+  return std::fabs(sum - sumReference) / sumReference;
+}
+
+TEST(Path, DeltaLightsLightAsTheyDoInRaycast) {
+  const auto lights = [](Scene& scene) {
+    scene.lights.points.push_back({Vec3(0.5f, 2, 0), Rgb(6.0f)});
+    scene.lights.spots.push_back({Vec3(-1, 3, 1), glm::normalize(Vec3(0.2f, -1, -0.1f)), Rgb(20.0f),
+                                  std::cos(radians(30.0f)), std::cos(radians(20.0f))});
+    scene.lights.directionals.push_back({glm::normalize(Vec3(0.3f, -1, 0.2f)), Rgb(0.4f)});
+  };
+  const Image path = renderOrDie(litFloor("path", lights));
+  const Image raycast = renderOrDie(litFloor("raycast", lights));
+  ASSERT_GT(pixelStats(raycast, 0.0).mean, 0.05);
+  // Delta lights are sampled the same way by both; only the film's pixel
+  // positions differ between the two sample counts.
+  EXPECT_LT(meanRelativeDifference(path, raycast), 2e-3);
+}
+
+TEST(Path, EmissiveShapesAndPolygonsAreSampledWithCorrectMisWeights) {
+  // Next-event estimation and BSDF sampling both find these emitters; a
+  // wrong light density for either kind would bias path against raycast,
+  // which lights by light samples alone.
+  const auto lights = [](Scene& scene) {
+    addShape(scene, Sphere{Vec3(0.8f, 1.2f, 0.3f), 0.4f}, addEmitter(scene, "ball", Rgb(3.0f)));
+    addShape(scene, Sphere{Vec3(0), 1.0f}, addEmitter(scene, "egg", Rgb(1, 4, 2)),
+             Transform::translate(Vec3(-1.2f, 1.0f, -0.5f)) * Transform::scale(Vec3(0.3f, 0.7f, 0.45f)));
+    addPolygon(scene, {{-0.5f, 2.5f, 1.0f}, {0.5f, 2.5f, 1.0f}, {0.5f, 2.5f, 2.0f}, {-0.5f, 2.5f, 2.0f}},
+               addEmitter(scene, "panel", Rgb(5.0f)));
+  };
+  const Image path = renderOrDie(litFloor("path", lights));
+  const Image raycast = renderOrDie(litFloor("raycast", lights));
+  ASSERT_GT(pixelStats(raycast, 0.0).mean, 0.05);
+  EXPECT_LT(meanRelativeDifference(path, raycast), 0.01);
 }
 
 /// Where a ray parallel to the axis at height h crosses the axis after the ball, as z from its centre.
