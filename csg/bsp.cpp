@@ -155,10 +155,10 @@ bool setPlaneFromVertices(BspPolygon& polygon) {
   return true;
 }
 
-std::vector<BspPolygon> bspUnion(std::vector<BspPolygon> a, std::vector<BspPolygon> b, double epsilon) {
-  BspNode ta(epsilon), tb(epsilon);
-  ta.build(std::move(a));
-  tb.build(std::move(b));
+namespace {
+
+/// Leaves the union of the two trees' solids in ta (csg.js's order of clips).
+void uniteInto(BspNode& ta, BspNode& tb) {
   ta.clipTo(tb);
   tb.clipTo(ta);
   // b's faces coplanar with a's (touching or shared) were kept by both; drop b's copy.
@@ -166,6 +166,15 @@ std::vector<BspPolygon> bspUnion(std::vector<BspPolygon> a, std::vector<BspPolyg
   tb.clipTo(ta);
   tb.invert();
   ta.build(all(tb));
+}
+
+}  // namespace
+
+std::vector<BspPolygon> bspUnion(std::vector<BspPolygon> a, std::vector<BspPolygon> b, double epsilon) {
+  BspNode ta(epsilon), tb(epsilon);
+  ta.build(std::move(a));
+  tb.build(std::move(b));
+  uniteInto(ta, tb);
   return all(ta);
 }
 
@@ -184,16 +193,12 @@ std::vector<BspPolygon> bspIntersection(std::vector<BspPolygon> a, std::vector<B
 }
 
 std::vector<BspPolygon> bspDifference(std::vector<BspPolygon> a, std::vector<BspPolygon> b, double epsilon) {
+  // A - B = not (not A or B).
   BspNode ta(epsilon), tb(epsilon);
   ta.build(std::move(a));
   tb.build(std::move(b));
   ta.invert();
-  ta.clipTo(tb);
-  tb.clipTo(ta);
-  tb.invert();
-  tb.clipTo(ta);
-  tb.invert();
-  ta.build(all(tb));
+  uniteInto(ta, tb);
   ta.invert();
   return all(ta);
 }

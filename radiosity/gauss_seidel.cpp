@@ -10,9 +10,8 @@ namespace penumbra {
 
 Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFactorMatrix& f,
                                   const SolveOptions& options) {
-  if (Status s = checkSolvable(system, f); !s) return s.error();
+  if (auto early = detail::refusedOrTrivial(system, &f, options)) return std::move(*early);
   Solution solution;
-  if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   detail::SolveClock clock;

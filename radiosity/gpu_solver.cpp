@@ -32,9 +32,8 @@ Status checkGpuSolve(SolverKind solver, const GpuOptions& gpu) {
 
 Result<Solution> solveJacobiOnGpu(const RadiositySystem& system, const FormFactorMatrix& f, const SolveOptions& options,
                                   const GpuOptions& gpu, Stats* stats) {
-  if (Status s = checkSolvable(system, f); !s) return s.error();
+  if (auto early = detail::refusedOrTrivial(system, &f, options)) return std::move(*early);
   Solution solution;
-  if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();
   std::vector<float> rho(3 * n), emission(3 * n);
   for (std::size_t i = 0; i < n; ++i)

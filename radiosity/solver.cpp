@@ -75,13 +75,17 @@ void finish(Solution& solution, const SolveOptions& options, const std::string& 
   spdlog::warn("{}", solution.warning);
 }
 
-bool solvedTrivially(const RadiositySystem& system, const SolveOptions& options, Solution& solution) {
-  if (norm(system.emission) > 0.0) return false;
+std::optional<Result<Solution>> refusedOrTrivial(const RadiositySystem& system, const FormFactorMatrix* dense,
+                                                 const SolveOptions& options) {
+  if (dense)
+    if (Status s = checkSolvable(system, *dense); !s) return Result<Solution>(s.error());
+  if (norm(system.emission) > 0.0) return std::nullopt;
+  Solution solution;
   solution.radiosity.assign(system.size(), DVec3(0.0));
   solution.residual = 0.0;
   solution.converged = true;
   record(solution, options, {0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0});
-  return true;
+  return Result<Solution>(std::move(solution));
 }
 
 }  // namespace detail

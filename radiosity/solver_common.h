@@ -2,6 +2,7 @@
 // Pieces the solvers share (internal to radiosity/): the gather product, norms,
 // the clock and the bookkeeping of reports and the iteration limit.
 #include <chrono>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -45,7 +46,10 @@ inline bool stopRequested(const SolveOptions& options, Solution& solution) {
 }
 /// Sets converged or the iteration-limit warning (also logged) at the end of a solve.
 void finish(Solution& solution, const SolveOptions& options, const std::string& solver);
-/// For a system without emission: B = 0, converged at iteration 0.
-bool solvedTrivially(const RadiositySystem& system, const SolveOptions& options, Solution& solution);
+/// The start of every solver: an Error for a system checkSolvable refuses
+/// (with a dense F to check; rows on demand have none), the solution B = 0,
+/// converged at iteration 0, for a system without emission; or nothing: solve.
+std::optional<Result<Solution>> refusedOrTrivial(const RadiositySystem& system, const FormFactorMatrix* dense,
+                                                 const SolveOptions& options);
 
 }  // namespace penumbra::detail

@@ -26,10 +26,8 @@ double power(const DVec3& v) { return v.x + v.y + v.z; }
 Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns& columns,
                                 const SolveOptions& options) {
   const FormFactorMatrix* dense = columns.dense();
-  if (dense)
-    if (Status s = checkSolvable(system, *dense); !s) return s.error();
+  if (auto early = detail::refusedOrTrivial(system, dense, options)) return std::move(*early);
   Solution solution;
-  if (detail::solvedTrivially(system, options, solution)) return solution;
   const std::size_t n = system.size();
   detail::SolveClock clock;
   std::vector<DVec3> b(system.emission), unshot(system.emission), gathered;

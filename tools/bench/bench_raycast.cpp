@@ -36,6 +36,7 @@
 #include "engine/camera.h"
 #include "engine/scene.h"
 #include "raytrace/embree_scene.h"
+#include "tools/bench/height_field.h"
 
 namespace penumbra {
 namespace {
@@ -85,22 +86,7 @@ Scene heightField(int n) {
   Material white;
   white.diffuse = Rgb(0.5f);
   const MaterialId w = s.addMaterial("white", white);
-  TriangleMesh mesh;
-  mesh.name = "height field";
-  const int v = n + 1;
-  mesh.positions.reserve(std::size_t(v) * v + 1);  // + 1: Embree's padding
-  for (int j = 0; j < v; ++j)
-    for (int i = 0; i < v; ++i) {
-      const float x = -1.6f + 3.2f * float(i) / float(n), y = -1.6f + 3.2f * float(j) / float(n);
-      mesh.positions.push_back({x, y, -3.0f + 0.15f * std::sin(11.0f * x) * std::cos(7.0f * y)});
-    }
-  mesh.indices.reserve(std::size_t(n) * n * 6);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = std::uint32_t(j * v + i), b = a + 1, c = a + std::uint32_t(v), d = c + 1;
-      mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, c});
-    }
-  s.meshes.push_back(std::move(mesh));
+  s.meshes.push_back(bench::bumpyHeightField(n));
   s.meshInstances.push_back({0, Transform{}, w, "terrain"});
   s.camera.eye = {0, 0, 0};
   s.camera.lookAt = {0, 0, -1};
@@ -171,10 +157,17 @@ void forEachBlock(const Camera& c, const Body& body) {
   });
 }
 
-std::uint64_t traceEngine(const Fixture& f) {
+/// The hits over the camera's 4x4 blocks, hitsOfBlock(bx, by) tracing each.
+template <class HitsOfBlock>
+std::uint64_t countHits(const Fixture& f, const HitsOfBlock& hitsOfBlock) {
   std::atomic<std::uint64_t> hits{0};
+  forEachBlock(f.scene.camera, [&](int bx, int by) { hits.fetch_add(hitsOfBlock(bx, by), std::memory_order_relaxed); });
+  return hits.load();
+}
+
+std::uint64_t traceEngine(const Fixture& f) {
   const Camera& c = f.scene.camera;
-  forEachBlock(c, [&](int bx, int by) {
+  return countHits(f, [&](int bx, int by) {
     Ray rays[16];
     bool active[16];
     for (int i = 0; i < 16; ++i) {
@@ -186,16 +179,14 @@ std::uint64_t traceEngine(const Fixture& f) {
     f.embree->intersect16(rays, active, out, Coherence::Coherent);
     std::uint64_t n = 0;
     for (const RayHit& h : out) n += h.hit() ? 1 : 0;
-    hits.fetch_add(n, std::memory_order_relaxed);
+    return n;
   });
-  return hits.load();
 }
 
 std::uint64_t traceBare1(const Fixture& f) {
-  std::atomic<std::uint64_t> hits{0};
   const Camera& c = f.scene.camera;
   RTCScene scene = f.embree->rtcScene();
-  forEachBlock(c, [&](int bx, int by) {
+  return countHits(f, [&](int bx, int by) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     std::uint64_t n = 0;
@@ -212,16 +203,14 @@ std::uint64_t traceBare1(const Fixture& f) {
       rtcIntersect1(scene, &context, &rh);
       n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
     }
-    hits.fetch_add(n, std::memory_order_relaxed);
+    return n;
   });
-  return hits.load();
 }
 
 std::uint64_t traceBare16(const Fixture& f) {
-  std::atomic<std::uint64_t> hits{0};
   const Camera& c = f.scene.camera;
   RTCScene scene = f.embree->rtcScene();
-  forEachBlock(c, [&](int bx, int by) {
+  return countHits(f, [&](int bx, int by) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -241,9 +230,8 @@ std::uint64_t traceBare16(const Fixture& f) {
     rtcIntersect16(valid, scene, &context, &rh);
     std::uint64_t n = 0;
     for (int i = 0; i < 16; ++i) n += valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
-    hits.fetch_add(n, std::memory_order_relaxed);
+    return n;
   });
-  return hits.load();
 }
 
 Fixture& fixture(const std::string& name) {

@@ -26,6 +26,7 @@
 #include "engine/diagnostics.h"
 #include "engine/scene_loader.h"
 #include "raytrace/embree_scene.h"
+#include "tools/bench/height_field.h"
 #include "raytrace/renderer.h"
 
 namespace penumbra {
@@ -43,21 +44,7 @@ Scene heightFieldWithBalls(int n) {
   lamp.emission = Rgb(30.0f);
   const MaterialId w = s.addMaterial("white", white);
   const MaterialId m = s.addMaterial("mirror", mirror), g = s.addMaterial("glass", glass), l = s.addMaterial("lamp", lamp);
-  TriangleMesh mesh;
-  mesh.name = "height field";
-  const int v = n + 1;
-  mesh.positions.reserve(std::size_t(v) * v + 1);
-  for (int j = 0; j < v; ++j)
-    for (int i = 0; i < v; ++i) {
-      const float x = -1.6f + 3.2f * float(i) / float(n), y = -1.6f + 3.2f * float(j) / float(n);
-      mesh.positions.push_back({x, y, -3.0f + 0.15f * std::sin(11.0f * x) * std::cos(7.0f * y)});
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = std::uint32_t(j * v + i), b = a + 1, c = a + std::uint32_t(v), d = c + 1;
-      mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, c});
-    }
-  s.meshes.push_back(std::move(mesh));
+  s.meshes.push_back(bench::bumpyHeightField(n));
   s.meshInstances.push_back({0, Transform{}, w, "terrain"});
   s.shapes.push_back({Sphere{Vec3(-0.5f, 0.0f, -2.4f), 0.35f}, Transform{}, m, "mirror ball"});
   s.shapes.push_back({Sphere{Vec3(0.5f, -0.2f, -2.3f), 0.35f}, Transform{}, g, "glass ball"});
