@@ -37,39 +37,34 @@ std::vector<Ray> raysTowards(const Bounds3& box, int count) {
 
 CsgSolid compiled(const CsgTree& t) { return std::move(compileCsg(t)).value(); }
 
-void report(benchmark::State& state, std::size_t rays, int hits) {
-  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(rays));
-  state.counters["hit%"] = 100.0 * hits / double(rays);
+/// Times hitsRay over every ray, the loop both the plain shape and the CSG
+/// solids are measured with, so that their difference is the evaluator's.
+template <class HitsRay>
+void timeRays(benchmark::State& state, const std::vector<Ray>& rays, HitsRay hitsRay) {
+  int hits = 0;
+  for (auto _ : state) {
+    hits = 0;
+    for (const Ray& r : rays) hits += hitsRay(r) ? 1 : 0;
+    benchmark::DoNotOptimize(hits);
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(rays.size()));
+  state.counters["hit%"] = 100.0 * hits / double(rays.size());
 }
 
 void BM_PlainSphere(benchmark::State& state) {
   const Shape sphere = Sphere{Vec3(0.0f), 1.0f};
-  const std::vector<Ray> rays = raysTowards(shapeBounds(sphere), 4096);
-  int hits = 0;
-  for (auto _ : state) {
-    hits = 0;
-    for (const Ray& r : rays) {
-      SpanPoint hit;
-      hits += closestHit(sphere, r, hit) ? 1 : 0;
-    }
-    benchmark::DoNotOptimize(hits);
-  }
-  report(state, rays.size(), hits);
+  timeRays(state, raysTowards(shapeBounds(sphere), 4096), [&](const Ray& r) {
+    SpanPoint hit;
+    return closestHit(sphere, r, hit);
+  });
 }
 BENCHMARK(BM_PlainSphere);
 
 void traceSolid(benchmark::State& state, const CsgSolid& solid) {
-  const std::vector<Ray> rays = raysTowards(solid.bounds, 4096);
-  int hits = 0;
-  for (auto _ : state) {
-    hits = 0;
-    for (const Ray& r : rays) {
-      CsgHit hit;
-      hits += intersectCsg(solid, r, hit) ? 1 : 0;
-    }
-    benchmark::DoNotOptimize(hits);
-  }
-  report(state, rays.size(), hits);
+  timeRays(state, raysTowards(solid.bounds, 4096), [&](const Ray& r) {
+    CsgHit hit;
+    return intersectCsg(solid, r, hit);
+  });
 }
 
 void BM_CsgOneSphere(benchmark::State& state) {
