@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one device-machine run for the CUDA back end (issues 6 and 7): the CUDA
+# The one device-machine run for the CUDA back end: the CUDA
 # unit tests, tools/gpu_bench/gpu_validate (GPU traversal against Embree ray
 # by ray, the device Jacobi against a double CPU Jacobi, GPU form factors,
 # forced multi-GPU splits: one table), tools/gpu_bench/wavefront_bench (GPU
@@ -146,7 +146,7 @@ for tag in ('cpu-float', 'cuda-float', 'cuda-half', 'cuda-bf16'):
 PY
 rm -rf "$work"
 
-# Where the traversal kernels' time goes on the 1M mesh (issue 6's shadow-ray
+# Where the traversal kernels' time goes on the 1M mesh (the shadow rays'
 # aim): Nsight Compute, where the machine has it and lets us read counters
 # (PENUMBRA_SKIP_NCU=1 skips it, for a short run).
 ncu_bin=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)

@@ -159,7 +159,7 @@ TEST(WavefrontHost, MitchellAndBoxFiltersMatchCpu) {
 namespace penumbra::cuda {
 namespace {
 
-// The multi-GPU split (issue 7) shares row bands out to workers; on the host
+// The multi-GPU split shares row bands out to workers; on the host
 // backend each worker is a thread. The image must not depend on how many.
 TEST(WavefrontHost, RowBandsOverSeveralWorkersGiveTheImageOfOne) {
   RenderSettings settings;
