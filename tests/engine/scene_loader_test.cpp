@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -573,6 +574,26 @@ TEST(SceneLoader, SchemaListsTheLoadersKeys) {
     operandTypes.insert(operand["$ref"].get<std::string>().substr(std::string("#/$defs/").size()));
   EXPECT_EQ(objectTypes, asSet(keys::kObjectTypes));
   EXPECT_EQ(operandTypes, asSet(keys::kCsgOperandTypes));
+}
+
+// docs/scene-format.md is the users' reference: every key the loader accepts
+// is written there (as `key` in the prose and tables, or "key" in an example),
+// so a key added to a table cannot go undocumented.
+TEST(SceneLoader, SceneFormatDocumentsTheLoadersKeys) {
+  namespace keys = scene_detail::keys;
+  std::ifstream in(PENUMBRA_SOURCE_DIR "/docs/scene-format.md");
+  ASSERT_TRUE(in.good());
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::set<std::string> accepted;
+  for (keys::KeyList list : {keys::KeyList(keys::kScene), keys::KeyList(keys::kCamera), keys::KeyList(keys::kRender),
+                             keys::KeyList(keys::kFilter), keys::KeyList(keys::kRadiosity),
+                             keys::KeyList(keys::kMaterial), keys::KeyList(keys::kTransform),
+                             keys::KeyList(keys::kObjectTypes)})
+    accepted.insert(list.begin(), list.end());
+  for (const keys::ObjectKind& kind : keys::kObjectKinds) accepted.insert(kind.keys.begin(), kind.keys.end());
+  for (const std::string& key : accepted)
+    EXPECT_TRUE(docs.find("`" + key + "`") != std::string::npos || docs.find('"' + key + '"') != std::string::npos)
+        << key << " is accepted but not in docs/scene-format.md";
 }
 
 /// The schema's enum and default of a setting against its name table.
