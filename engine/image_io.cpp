@@ -16,6 +16,7 @@
 #include "engine/atomic_file.h"
 #include "engine/color.h"
 #include "engine/image_codecs.h"
+#include "engine/input_file.h"
 #include "engine/setting_names.h"
 #include "engine/tonemap.h"
 
@@ -301,9 +302,7 @@ Result<Image> readImage(const fs::path& file) {
   const auto cannotRead = [&](const std::string& reason) {
     return Error{fmt::format("cannot read '{}': {}", file.string(), reason)};
   };
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return cannotRead("no such file");
-  if (fs::is_directory(file, ec)) return cannotRead("it is a folder");
+  if (Status s = checkInputFile(file, "image file", kMaxImageFileBytes); !s) return s.error();
 
   // PFM is ours, so reading one never loads the OpenImageIO plugin.
   const FormatEntry* format = formatOf(file);

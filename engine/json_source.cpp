@@ -222,6 +222,12 @@ class JsonSourceBuilder {
   }
 
   bool open(OrderedJson container) {
+    if (stack_.size() >= kMaxJsonNesting) {
+      error_ = InputError(out_.atOffset(tokenStart(TokenEnd::OneCharacter)),
+                          fmt::format("arrays and objects nested more than {} deep", kMaxJsonNesting),
+                          "a scene needs a few levels (groups and CSG trees a few dozen); flatten the file");
+      return false;
+    }
     std::string pointer;
     OrderedJson* slot = place(std::move(container), pointer, TokenEnd::OneCharacter);
     stack_.push_back(Frame{slot, std::move(pointer), 0, {}});

@@ -17,6 +17,11 @@ namespace penumbra {
 
 using OrderedJson = nlohmann::ordered_json;
 
+/// The deepest nesting of arrays and objects parsed. Each level's source map
+/// holds its whole JSON pointer, so unbounded depth would cost memory
+/// quadratic in the file's length (and the DOM's destructor recurses).
+inline constexpr std::size_t kMaxJsonNesting = 256;
+
 class JsonSource {
  public:
   /// Parses `text`. Throws InputError at the offending character when the

@@ -10,15 +10,19 @@
 
 #include <fmt/format.h>
 
+#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/LogStream.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include "engine/input_file.h"
 #include "engine/polygon_triangulate.h"
 #include "engine/transform.h"
 
@@ -198,15 +202,66 @@ class MeshMerger {
   bool anyResolved_ = false;
 };
 
+// assimp says what it repaired only through its logger, which is one per
+// process: imports take turns so that each hears only its own warnings.
+std::mutex assimpLoggerMutex;
+
+class WarningCollector : public Assimp::LogStream {
+ public:
+  explicit WarningCollector(std::vector<std::string>& out) : out_(out) {}
+  void write(const char* message) override {
+    std::string text(message);
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    out_.push_back(std::move(text));
+  }
+
+ private:
+  std::vector<std::string>& out_;
+};
+
+template <class Import>
+std::vector<std::string> collectAssimpWarnings(Import import) {
+  std::vector<std::string> warnings;
+  const std::lock_guard<std::mutex> lock(assimpLoggerMutex);
+  // A program that embeds us may have its own logger: listen beside it.
+  const bool ownLogger = Assimp::DefaultLogger::isNullLogger();
+  if (ownLogger) Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0u);
+  auto* collector = new WarningCollector(warnings);  // the logger owns attached streams until detached
+  const unsigned severities = Assimp::Logger::Warn | Assimp::Logger::Err;
+  Assimp::DefaultLogger::get()->attachStream(collector, severities);
+  import();
+  Assimp::DefaultLogger::get()->detachStream(collector, severities);
+  delete collector;
+  if (ownLogger) Assimp::DefaultLogger::kill();
+  return warnings;
+}
+
+// Faces assimp dropped (a glTF index past its vertex buffer) would go
+// missing from the picture without a word: refuse the file instead.
+void refuseRepairs(const std::vector<std::string>& warnings, const std::string& name, const SourceLocation& where) {
+  for (const std::string& warning : warnings) {
+    if (warning.find("dropped") == std::string::npos && warning.find("out of range") == std::string::npos &&
+        warning.find("out-of-range") == std::string::npos)
+      continue;
+    const std::size_t text = warning.find(": ");
+    throw InputError(where,
+                     fmt::format("mesh file {} is broken: the importer says \"{}\"", name,
+                                 text == std::string::npos ? warning : warning.substr(text + 2)),
+                     "repair the file (every index must name one of its vertices)");
+  }
+}
+
 }  // namespace
 
 TriangleMesh importMesh(const std::filesystem::path& file, const SourceLocation& where, Diagnostics& diagnostics,
                         const MeshImportOptions& options) {
   const std::string name = options.displayName.empty() ? file.string() : options.displayName;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
+  if (!std::filesystem::exists(file, ec))
     throw InputError(where, fmt::format("mesh file {} not found (looked for {})", name, file.string()),
                      "check the path; relative paths start at the scene file's folder");
+  if (Status s = checkInputFile(file, "mesh file", kMaxMeshFileBytes, "split the mesh into several files"); !s)
+    throw InputError(where, s.message());
   if (!std::ifstream(file, std::ios::binary).good())
     throw InputError(where, fmt::format("mesh file {} cannot be read ({})", name, file.string()),
                      "check its permissions");
@@ -216,10 +271,13 @@ TriangleMesh importMesh(const std::filesystem::path& file, const SourceLocation&
   // Read raw first: our own checks name the face and vertex as the file
   // numbers them, and no step may touch an out-of-range index before that.
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file.string(), 0);
+  const aiScene* scene = nullptr;
+  const std::vector<std::string> importWarnings =
+      collectAssimpWarnings([&] { scene = importer.ReadFile(file.string(), 0); });
   if (scene == nullptr || scene->mRootNode == nullptr)
     throw InputError(where, fmt::format("mesh file {} could not be imported: {}", name, importer.GetErrorString()),
                      "use a valid OBJ, PLY, glTF 2 or other mesh file");
+  refuseRepairs(importWarnings, name, where);
   validate(*scene, name, where);
   // Welding shares vertices between faces (OBJ gives each face its own);
   // normals are generated only when asked, and only where the file has none.

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/input_file.h"
 #include "engine/json_source.h"
 #include "engine/scene_loader_keys.h"
 #include "engine/scene_loader_parts.h"
@@ -144,6 +145,10 @@ Result<Scene> parseScene(std::string_view json, const std::filesystem::path& nam
 
 Result<Scene> loadScene(const std::filesystem::path& file, Diagnostics& diagnostics,
                         const std::vector<SceneOverride>& overrides) {
+  if (Status s = checkInputFile(file, "scene file", kMaxSceneFileBytes,
+                                "keep large meshes in their own files (objects of \"type\": \"mesh\")");
+      !s)
+    return s.error();
   std::ifstream in(file, std::ios::binary);
   if (!in)
     return Error{fmt::format("{}: cannot open the scene file: {}", file.string(), std::strerror(errno))};

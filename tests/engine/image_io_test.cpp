@@ -73,6 +73,13 @@ std::string slurp(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// A PFM header read from /dev/zero never ends: devices are not opened.
+TEST(ImageRead, DeviceIsRefusedBeforeReading) {
+  const Result<Image> read = readImage("/dev/zero");
+  ASSERT_FALSE(read.ok());
+  EXPECT_NE(read.error().message.find("character device"), std::string::npos) << read.error().message;
+}
+
 TEST_F(ImageIo, ExrRoundTripIsWithinHalfPrecision) {
   const Image original = gradient(5, 3, 0.37f);
   ASSERT_TRUE(writeImage(path("a.exr"), original).ok());

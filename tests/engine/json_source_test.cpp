@@ -136,5 +136,25 @@ TEST(JsonSource, NumberOverflowingToInfinity) {
   EXPECT_NE(m.find("infinity"), std::string::npos) << m;
 }
 
+std::string nested(std::size_t levels) { return std::string(levels, '[') + std::string(levels, ']'); }
+
+TEST(JsonSource, NestingUpToTheLimitParses) {
+  const JsonSource s = JsonSource::parse(nested(kMaxJsonNesting), "t.json");
+  EXPECT_TRUE(s.root().is_array());
+}
+
+TEST(JsonSource, NestingPastTheLimitIsRefusedWhereItStarts) {
+  const std::string m = errorOf(nested(kMaxJsonNesting + 1));
+  EXPECT_NE(m.find("t.json:1:" + std::to_string(kMaxJsonNesting + 1) + ":"), std::string::npos) << m;
+  EXPECT_NE(m.find("nested more than 256 deep"), std::string::npos) << m;
+}
+
+// 200,000 levels took more than 7 GB before the limit; now the parser stops
+// at level 257, having stored 256 levels.
+TEST(JsonSource, VeryDeepNestingIsRefusedEarly) {
+  const std::string m = errorOf(nested(200000));
+  EXPECT_NE(m.find("t.json:1:257:"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace penumbra

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <string>
 
 namespace penumbra {
@@ -147,6 +148,22 @@ TEST(MeshImport, OutOfRangeIndexNamesFileAndFace) {
   EXPECT_NE(m.find("bad_index.ply"), std::string::npos) << m;
   EXPECT_NE(m.find("face 1"), std::string::npos) << m;
   EXPECT_NE(m.find("vertex 7"), std::string::npos) << m;
+}
+
+// assimp's glTF importer drops a face whose index is past the vertices and
+// says so only to its logger; the file is refused instead of losing a face.
+TEST(MeshImport, GltfFaceDroppedByTheImporterIsAnError) {
+  const std::string m = importError(kData + "bad_index.gltf");
+  EXPECT_NE(m.find("scene.json:7:13"), std::string::npos) << m;
+  EXPECT_NE(m.find("bad_index.gltf"), std::string::npos) << m;
+  EXPECT_NE(m.find("out-of-range indices"), std::string::npos) << m;
+  // The importer's logger is ours only during the import.
+  EXPECT_EQ(importMesh(kData + "square.gltf", kWhere, *std::make_unique<Diagnostics>()).triangleCount(), 2u);
+}
+
+TEST(MeshImport, DeviceIsRefusedBeforeReading) {
+  const std::string m = importError("/dev/zero");
+  EXPECT_NE(m.find("character device"), std::string::npos) << m;
 }
 
 TEST(MeshImport, NonFiniteVertexNamesFileAndVertex) {

@@ -2,6 +2,14 @@
 // the offending value's line and column (counted in the test's own text) and
 // that the message says what is wrong and how to fix it.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "engine/input_file.h"
 
 #include "engine/scene_loader_test_util.h"
 
@@ -420,6 +428,49 @@ TEST(SceneLoaderErrors, LoadSceneOfAMissingFileSaysSo) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("no_such_scene.json"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("cannot open"), std::string::npos) << r.error().message;
+}
+
+std::string loadError(const std::filesystem::path& file) {
+  Diagnostics d;
+  const Result<Scene> r = loadScene(file, d);
+  if (r.ok()) {
+    ADD_FAILURE() << file << " loaded";
+    return {};
+  }
+  return r.error().message;
+}
+
+// Reading /dev/zero never ends, and a FIFO blocks until a writer comes:
+// neither is opened.
+TEST(SceneLoaderErrors, DeviceAsTheSceneIsRefusedBeforeReading) {
+  const std::string m = loadError("/dev/zero");
+  EXPECT_NE(m.find("/dev/zero: the scene file is a character device"), std::string::npos) << m;
+}
+
+TEST(SceneLoaderErrors, FifoAsTheSceneIsRefusedBeforeReading) {
+  const std::filesystem::path fifo =
+      std::filesystem::temp_directory_path() / ("penumbra-scene-fifo-" + std::to_string(::getpid()));
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string m = loadError(fifo);
+  std::filesystem::remove(fifo);
+  EXPECT_NE(m.find("FIFO"), std::string::npos) << m;
+}
+
+TEST(SceneLoaderErrors, FolderAsTheSceneIsRefused) {
+  const std::string m = loadError(test::kDataDir);
+  EXPECT_NE(m.find("is a folder"), std::string::npos) << m;
+}
+
+// A sparse file: its size is over the limit, but nothing is written or read.
+TEST(SceneLoaderErrors, SceneFileOverTheLimitIsRefusedBeforeReading) {
+  const std::filesystem::path big =
+      std::filesystem::temp_directory_path() / ("penumbra-scene-big-" + std::to_string(::getpid()) + ".json");
+  { std::ofstream(big).put('{'); }
+  std::filesystem::resize_file(big, kMaxSceneFileBytes + 1);
+  const std::string m = loadError(big);
+  std::filesystem::remove(big);
+  EXPECT_NE(m.find("more than the 256.0 MiB it may be"), std::string::npos) << m;
+  EXPECT_NE(m.find("own files"), std::string::npos) << m;
 }
 
 }  // namespace
