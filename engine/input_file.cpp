@@ -34,7 +34,7 @@ Status checkInputFile(const std::filesystem::path& file, std::string_view what, 
     return Error{fmt::format("{}: cannot open the {}: no such file", file.string(), what)};
   if (ec) return Error{fmt::format("{}: cannot open the {}: {}", file.string(), what, ec.message())};
   if (status.type() != std::filesystem::file_type::regular)
-    return Error{fmt::format("{}: the {} is {}, not a regular file; give the path of a {} file", file.string(), what,
+    return Error{fmt::format("{}: the {} is {}, not a regular file; give the path of a {}", file.string(), what,
                              kindOf(status.type()), what)};
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) return Error{fmt::format("{}: cannot read the size of the {}: {}", file.string(), what, ec.message())};
