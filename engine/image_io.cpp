@@ -18,6 +18,7 @@
 #include "engine/image_codecs.h"
 #include "engine/input_file.h"
 #include "engine/setting_names.h"
+#include "engine/system_memory.h"
 #include "engine/tonemap.h"
 
 namespace penumbra {
@@ -60,21 +61,6 @@ const FormatEntry* formatOf(const fs::path& file) {
 }
 
 bool isDisplayReferred(FileFormat f) { return f == FileFormat::Png || f == FileFormat::Jpeg; }
-
-/// MemAvailable counts reclaimable caches, which is what an allocation can
-/// get; the sysconf figure (free pages only) is the fallback. Unknown means
-/// no limit beyond kMaxPixels.
-std::uint64_t availableMemoryBytes() {
-  std::ifstream meminfo("/proc/meminfo");
-  for (std::string line; std::getline(meminfo, line);) {
-    constexpr std::string_view kKey = "MemAvailable:";
-    if (line.compare(0, kKey.size(), kKey) == 0) return std::stoull(line.substr(kKey.size())) * 1024;  // in kB
-  }
-  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
-  const long pageSize = ::sysconf(_SC_PAGESIZE);
-  if (pages > 0 && pageSize > 0) return std::uint64_t(pages) * std::uint64_t(pageSize);
-  return std::numeric_limits<std::uint64_t>::max();
-}
 
 std::size_t countNonFinite(const Image& image) {
   const auto nonFinite = [](const Rgb& c) { return !isFinite(c); };
@@ -206,7 +192,8 @@ Status image_codecs::checkBufferFits(std::int64_t width, std::int64_t height, in
     return Error{fmt::format("{} x {} pixels is too large (at most {} pixels)", width, height, kMaxPixels)};
   }
   const std::uint64_t bytes = pixels * std::uint64_t(channels) * std::uint64_t(bytesPerChannel);
-  const std::uint64_t available = availableMemoryBytes();
+  // Unknown available memory means no limit beyond kMaxPixels.
+  const std::uint64_t available = availableMemoryBytes().value_or(std::numeric_limits<std::uint64_t>::max());
   if (bytes > available) {
     return Error{fmt::format("{} x {} pixels need {:.1f} MiB, but only {:.1f} MiB of memory are available", width,
                              height, double(bytes) / (1 << 20), double(available) / (1 << 20))};

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "engine/system_memory.h"
+
 namespace penumbra {
 namespace {
 
@@ -16,12 +18,6 @@ const char* kindOf(std::filesystem::file_type type) {
     case std::filesystem::file_type::socket: return "a socket";
     default: return "not a regular file";
   }
-}
-
-std::string readableBytes(std::uintmax_t bytes) {
-  if (bytes >= (std::uintmax_t(1) << 30)) return fmt::format("{:.1f} GiB", double(bytes) / double(1 << 30));
-  if (bytes >= (std::uintmax_t(1) << 20)) return fmt::format("{:.1f} MiB", double(bytes) / double(1 << 20));
-  return fmt::format("{} bytes", bytes);
 }
 
 }  // namespace

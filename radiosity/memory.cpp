@@ -8,22 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <vector>
-#include <fstream>
 #include <string>
 
 #include "radiosity/system.h"
 
 namespace penumbra {
-
-std::optional<double> availableMemoryBytes() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  double kib = 0.0;
-  std::string unit;
-  while (meminfo >> key >> kib >> unit)
-    if (key == "MemAvailable:") return kib * 1024.0;
-  return std::nullopt;
-}
 
 Status checkDenseFormFactorsFit(std::size_t n, double availableBytes, double fraction) {
   const double needed = FormFactorMatrix::bytesFor(n);

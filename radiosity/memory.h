@@ -4,14 +4,11 @@
 // allocated, so a run too large for the machine stops with a message that
 // says what it needs and what to change, instead of being killed.
 #include <cstddef>
-#include <optional>
 
 #include "engine/status.h"
+#include "engine/system_memory.h"
 
 namespace penumbra {
-
-/// MemAvailable from /proc/meminfo; nullopt where it can not be read.
-std::optional<double> availableMemoryBytes();
 
 /// Whether a dense F for n elements fits in `fraction` of `availableBytes`.
 /// The Error says how much F needs, how much there is, and the two ways out:

@@ -117,7 +117,7 @@ enum class Storage { Dense, RowsOnDemand };
 /// Error where the solve can not do without the dense F (every solver but
 /// Southwell, and --matrix).
 Result<Storage> chooseStorage(std::size_t n, const RadiosityOptions& options) {
-  const double available = options.availableBytes ? *options.availableBytes : availableMemoryBytes().value_or(0.0);
+  const double available = options.availableBytes ? *options.availableBytes : double(availableMemoryBytes().value_or(0));
   const Status fits = checkDenseFormFactorsFit(n, available);
   if (fits.ok()) return Storage::Dense;
   if (options.settings.solver == SolverKind::Southwell && !options.keepMatrix) return Storage::RowsOnDemand;

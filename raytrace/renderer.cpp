@@ -13,13 +13,16 @@
 #include <cmath>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "engine/progress.h"
 #include "engine/render_checks.h"
 #include "engine/setting_names.h"
+#include "engine/system_memory.h"
 #include "raytrace/area_lights.h"
 #include "raytrace/embree_scene.h"
 #include "raytrace/film.h"
@@ -74,6 +77,24 @@ std::size_t passStateBytes(const TileRect& window, AovSet aovs) {
   return pixels * perPixel;
 }
 
+/// The film, the output image and its layers are allocated for the whole
+/// window before any tile is traced, so a window that cannot fit is refused
+/// before the scene is built, with its size and what to change.
+Status checkFilmFits(const TileRect& window, AovSet aovs) {
+  const std::uint64_t pixels = std::uint64_t(window.width()) * std::uint64_t(window.height());
+  std::uint64_t layerChannels = 0;
+  for (const ImageLayer& layer : makeAovLayers(aovs, 0, 0)) layerChannels += layer.channels.size();
+  const std::uint64_t perPixel = sizeof(DVec3) + sizeof(double) + sizeof(Rgb) + layerChannels * sizeof(float);
+  const std::uint64_t bytes = pixels * perPixel + std::min<std::uint64_t>(passStateBytes(window, aovs), kMaxPassStateBytes);
+  const std::optional<std::uint64_t> available = availableMemoryBytes();
+  if (!available || bytes <= *available) return {};
+  return Error{fmt::format("the {} x {} image needs about {} for its film and output ({} bytes a pixel with {} AOV "
+                           "channels), more than the {} of memory available; render a smaller --resolution, or the "
+                           "frame in parts with --crop X0,Y0,X1,Y1",
+                           window.width(), window.height(), readableBytes(bytes), perPixel, layerChannels,
+                           readableBytes(*available))};
+}
+
 /// Said once per render, so that a black or matte sphere is not taken for a bug.
 void warnAboutIgnoredMaterials(const Scene& scene, const Integrator& integrator) {
   if (integrator.tracesSpecular()) return;
@@ -117,6 +138,8 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
   if (Status s = checkRenderSettings(scene, settings); !s) return s.error();
   if (options.crop)
     if (Status s = checkCrop(scene.camera, *options.crop); !s) return s.error();
+  const TileRect window = options.crop ? *options.crop : TileRect{0, 0, scene.camera.width, scene.camera.height};
+  if (Status s = checkFilmFits(window, options.aovs); !s) return s.error();
   Result<Filter> filter = Filter::make(settings.filter, settings.filterRadius);
   if (!filter) return filter.error();
   Result<std::unique_ptr<Integrator>> made =
@@ -163,7 +186,6 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
       return;
     }
 
-    const TileRect window = options.crop ? *options.crop : TileRect{0, 0, scene.camera.width, scene.camera.height};
     Film film(window);
     out.image.layers = makeAovLayers(options.aovs, window.width(), window.height());
     const std::vector<TileRect> tiles = film.tiles(kTileSize);
@@ -263,7 +285,8 @@ Result<RenderOutput> render(const Scene& scene, const RenderOptions& options) {
   try {
     return renderChecked(scene, options);
   } catch (const std::bad_alloc&) {
-    return Error{"out of memory while rendering"};
+    return Error{"out of memory while rendering (the scene's BVH, textures and meshes, and the film); close other "
+                 "programs, or render a smaller --resolution or the frame in parts with --crop"};
   } catch (const std::exception& e) {
     return Error{std::string("rendering failed: ") + e.what()};
   } catch (...) {

@@ -70,6 +70,19 @@ TEST(Renderer, ImagesAreBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(one.value().stats.number("rays.total"), two.value().stats.number("rays.total"));
 }
 
+// 65536 x 32768 pixels need about 90 GiB of film: refused before the scene is
+// built, with the size and the way out, instead of "out of memory" later.
+TEST(Renderer, FilmLargerThanMemoryIsRefusedBeforeWork) {
+  Scene scene = roomScene();
+  scene.camera = lookingAt(Vec3(2.5f, 2.5f, 12), Vec3(2.5f, 2.5f, 0), Vec3(0, 1, 0), 30.0f, 65536, 32768);
+  const Result<RenderOutput> r = render(scene, options(scene, 1));
+  ASSERT_FALSE(r.ok());
+  const std::string& m = r.error().message;
+  EXPECT_NE(m.find("the 65536 x 32768 image needs about"), std::string::npos) << m;
+  EXPECT_NE(m.find("GiB"), std::string::npos) << m;
+  EXPECT_NE(m.find("--crop"), std::string::npos) << m;
+}
+
 TEST(Renderer, DifferentSeedsGiveDifferentNoise) {
   Scene scene = roomScene();
   const Image a = render(scene, options(scene, 2)).value().image;
