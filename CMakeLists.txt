@@ -4,6 +4,7 @@ project(penumbra VERSION 0.1.0 LANGUAGES CXX)
 # Options a user or CI sets; everything else follows from them.
 option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
 # Off: images are read and written as .pfm only (engine/image_codecs.h says why).
@@ -55,6 +56,9 @@ add_subdirectory(tools)
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PENUMBRA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)

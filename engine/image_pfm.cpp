@@ -1,7 +1,9 @@
 // The Portable Float Map, written (and, without OpenImageIO, read) here:
 // OpenImageIO 2.4 reads PFM but writes 8-bit PPM under that name.
 #include <bit>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -38,13 +40,20 @@ Result<Image> decodePfm(const std::filesystem::path& file) {
   in.get();  // the single whitespace byte that ends the header
   const int channels = magic == "PF" ? 3 : 1;
   if (Status s = checkBufferFits(width, height, channels, int(sizeof(float))); !s) return s.error();
+  // The header's size is believed only as far as the file bears it out: a
+  // few bytes must not make us allocate (and zero) gigabytes first.
+  const std::uint64_t dataBytes = std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(channels) * sizeof(float);
+  const std::streamoff headerBytes = in.tellg();
+  std::error_code ec;
+  const std::uintmax_t fileBytes = std::filesystem::file_size(file, ec);
+  const auto endsEarly = [&] {
+    return Error{fmt::format("the file ends early: {} x {} pixels need {} bytes of data", width, height, dataBytes)};
+  };
+  if (ec || headerBytes < 0 || fileBytes < std::uintmax_t(headerBytes) + dataBytes) return endsEarly();
 
   std::vector<float> data(std::size_t(width) * std::size_t(height) * std::size_t(channels));
-  in.read(reinterpret_cast<char*>(data.data()), std::streamsize(data.size() * sizeof(float)));
-  if (in.gcount() != std::streamsize(data.size() * sizeof(float))) {
-    return Error{fmt::format("the file ends early: {} x {} pixels need {} bytes of data", width, height,
-                             data.size() * sizeof(float))};
-  }
+  in.read(reinterpret_cast<char*>(data.data()), std::streamsize(dataBytes));
+  if (in.gcount() != std::streamsize(dataBytes)) return endsEarly();
   const bool fileLittleEndian = scale < 0;
   if (fileLittleEndian != (std::endian::native == std::endian::little)) {
     for (float& f : data) f = std::bit_cast<float>(__builtin_bswap32(std::bit_cast<std::uint32_t>(f)));

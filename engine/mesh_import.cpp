@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/input_file.h"
+#include "engine/ply_header.h"
 #include "engine/polygon_triangulate.h"
 #include "engine/transform.h"
 
@@ -91,19 +92,6 @@ void validate(const aiScene& scene, const std::string& name, const SourceLocatio
                                               name, f, partLabel(scene, m), m.mFaces[f].mIndices[k], m.mNumVertices),
                            "indices count from 0 and must be below the vertex count");
   }
-}
-
-// assimp 5.2's PLY reader loops forever on a header that never ends, so a
-// truncated or mistyped PLY header is refused here before assimp sees it.
-void checkPlyHeaderEnds(const std::filesystem::path& file, const std::string& name, const SourceLocation& where) {
-  std::ifstream in(file, std::ios::binary);
-  std::string head(1 << 20, '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(std::size_t(in.gcount()));
-  if (head.rfind("ply", 0) != 0) return;  // not PLY inside, whatever the extension; assimp decides
-  if (head.find("end_header") == std::string::npos)
-    throw InputError(where, fmt::format("mesh file {}: the PLY header has no end_header line", name),
-                     "the file is truncated or not a PLY file");
 }
 
 class MeshMerger {
@@ -266,7 +254,7 @@ TriangleMesh importMesh(const std::filesystem::path& file, const SourceLocation&
     throw InputError(where, fmt::format("mesh file {} cannot be read ({})", name, file.string()),
                      "check its permissions");
   if (lowerExtension(file) == ".obj") warnAboutMissingMaterialLibraries(file, name, diagnostics);
-  checkPlyHeaderEnds(file, name, where);
+  checkPlyHeader(file, name, where);
 
   // Read raw first: our own checks name the face and vertex as the file
   // numbers them, and no step may touch an out-of-range index before that.

@@ -77,6 +77,18 @@ TEST(Pfm, TruncatedFileIsAnError) {
   EXPECT_NE(image.error().message.find("ends early"), std::string::npos) << image.error().message;
 }
 
+// Found by fuzzing: 17 bytes whose header claims 111111111 x 3 pixels made
+// the reader allocate and zero 1.3 GB before it found the data missing.
+TEST(Pfm, HeaderClaimingMoreThanTheFileHoldsIsAnError) {
+  const fs::path file = tempFile("claims.pfm");
+  writeRaw(file, "Pf\n0111111111 3\n1", {}, false);
+  const Result<Image> image = image_codecs::decodePfm(file);
+  fs::remove(file);
+  ASSERT_FALSE(image);
+  EXPECT_NE(image.error().message.find("111111111 x 3 pixels need 1333333332 bytes"), std::string::npos)
+      << image.error().message;
+}
+
 TEST(Pfm, WrongMagicIsAnError) {
   const fs::path file = tempFile("magic.pfm");
   writeRaw(file, "P6\n1 1\n255\n", {}, false);
