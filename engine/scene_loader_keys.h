@@ -23,10 +23,10 @@ inline constexpr std::array<std::string_view, 12> kRender{
     "spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure", "tone_map",
     "ambient", "fresnel", "adaptive"};
 inline constexpr std::array<std::string_view, 2> kFilter{"type", "radius"};
-inline constexpr std::array<std::string_view, 12> kRadiosity{
+inline constexpr std::array<std::string_view, 13> kRadiosity{
     "max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",
-    "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold", "adaptive_passes",
-    "max_elements"};
+    "hemicube_subdivide", "raycast_samples", "solver", "tolerance", "max_iterations", "adaptive_threshold",
+    "adaptive_passes", "max_elements"};
 inline constexpr std::array<std::string_view, 10> kMaterial{
     "diffuse", "emission", "specular", "shininess", "mirror", "transmission", "ior", "absorption", "texture",
     "checker"};

@@ -145,6 +145,7 @@ void readRadiositySettings(const Node& node, RadiositySettings& s) {
   if (const auto n = r.get("tessellation_tolerance")) s.tessellationTolerance = readSetting(*n, kTessellationTolerance);
   if (const auto n = r.get("form_factors")) s.formFactors = readSettingChoice<FormFactorKind>(*n);
   if (const auto n = r.get("hemicube_resolution")) s.hemicubeResolution = int(readSetting(*n, kHemicubeResolution));
+  if (const auto n = r.get("hemicube_subdivide")) s.hemicubeSubdivide = readSetting(*n, kHemicubeSubdivide);
   if (const auto n = r.get("raycast_samples")) s.raycastSamples = int(readSetting(*n, kRaycastSamples));
   if (const auto n = r.get("solver")) s.solver = readSettingChoice<SolverKind>(*n);
   if (const auto n = r.get("tolerance")) s.tolerance = readSetting(*n, kTolerance);

@@ -40,6 +40,9 @@ struct RadiositySettings {
   double tessellationTolerance = 0.0;  // scene units, facets of curved solids; 0: relative (radiosity/mesher_solids.h)
   FormFactorKind formFactors = FormFactorKind::Hemicube;
   int hemicubeResolution = 256;  // pixels along the top face's edge
+  // Hemicube only: split elements whose width exceeds this times the distance
+  // to their nearest patches (radiosity/hemicube_subdivision.h); 0 means off.
+  double hemicubeSubdivide = 0.0;
   int raycastSamples = 16;       // sample pairs per element pair
   SolverKind solver = SolverKind::Jacobi;
   double tolerance = 1e-4;       // relative residual at which to stop

@@ -66,7 +66,7 @@ Status validateSettings(const RadiositySettings& s) {
   for (const auto& [limit, value] :
        {std::pair{kMaxElementArea, s.maxElementArea}, std::pair{kMaxElementEdge, s.maxElementEdge},
         std::pair{kTessellationTolerance, s.tessellationTolerance}, std::pair{kTolerance, s.tolerance},
-        std::pair{kAdaptiveThreshold, s.adaptiveThreshold}})
+        std::pair{kAdaptiveThreshold, s.adaptiveThreshold}, std::pair{kHemicubeSubdivide, s.hemicubeSubdivide}})
     if (Status st = check(limit.key, value, outOfRange(limit, value)); !st) return st;
   return {};
 }

@@ -68,6 +68,9 @@ inline constexpr RealLimit kTessellationTolerance{
     "how far facets of curved solids may lie from the surface; 0: 1% of each solid's size", 0.0, kFloatMax};
 inline constexpr IntLimit kHemicubeResolution{"radiosity.hemicube_resolution",
                                               "pixels along the hemicube's top face, an even number", 2, 8192, 2};
+inline constexpr RealLimit kHemicubeSubdivide{
+    "radiosity.hemicube_subdivide",
+    "the largest element width over the distance to its nearest patches, for the hemicube; 0: off", 0.0, kFloatMax};
 inline constexpr IntLimit kRaycastSamples{"radiosity.raycast_samples",
                                           "sample pairs per element pair (raycast), visibility rays per point "
                                           "(analytic)",

@@ -94,6 +94,11 @@ std::unique_ptr<FormFactorMethod> makeAnalyticFormFactors(const RadiosityMesh& m
 std::unique_ptr<FormFactorMethod> makeHemicubeFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 std::unique_ptr<FormFactorMethod> makeRaycastFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options);
 
+/// The hemicube's delta form factors at `resolution` summed before they are
+/// normalised to 1: 1 minus this is the table's discretisation error, which
+/// the normalisation spreads over every row.
+double hemicubeDeltaSum(int resolution);
+
 /// Every row, in parallel with TBB; `rowsDone` (when set) hears of every row once.
 FormFactorMatrix computeFormFactorMatrix(const FormFactorMethod& method, std::size_t n, FormFactorCounters& counters,
                                          const WorkDone& rowsDone = {});

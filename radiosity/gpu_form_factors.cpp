@@ -27,6 +27,7 @@ double since(std::chrono::steady_clock::time_point start) {
 struct RowSamples {
   std::vector<std::uint32_t> columns;  // j of each pair with samples
   std::vector<std::uint32_t> counts;   // its number of samples
+  std::vector<double> unoccluded;      // its factor without occluders
   std::vector<RaycastSample> samples;
   std::vector<Ray> rays;               // one per sample that needs a ray
   std::vector<std::uint8_t> traced;    // per sample: 1 when it has a ray in `rays`
@@ -74,10 +75,11 @@ struct Worker {
     RaycastSampler::Scratch scratch;
     std::vector<RaycastSample> pair;
     for (std::size_t j = 0; j < mesh.size(); ++j) {
-      sampler.pairSamples(i, j, scratch, pair);
-      if (pair.empty()) continue;
+      const double unoccluded = sampler.pairSamples(i, j, scratch, pair);
+      if (unoccluded == 0.0) continue;
       out.columns.push_back(std::uint32_t(j));
       out.counts.push_back(std::uint32_t(pair.size()));
+      out.unoccluded.push_back(unoccluded);
       const DVec3& nj = mesh.elements[j].normal;
       for (const RaycastSample& s : pair) {
         out.samples.push_back(s);
@@ -125,7 +127,8 @@ struct Worker {
           visible.resize(row.counts[p]);
           for (std::uint32_t k = 0; k < row.counts[p]; ++k, ++sample)
             visible[k] = row.traced[sample] ? std::uint8_t(occluded[ray++] == 0) : std::uint8_t(1);
-          out[row.columns[p]] = sumVisibleContributions(
+          out[row.columns[p]] = raycastFormFactor(
+              row.unoccluded[p],
               std::span<const RaycastSample>(row.samples.data() + (sample - row.counts[p]), row.counts[p]), visible);
         }
       });

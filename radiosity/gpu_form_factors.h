@@ -1,7 +1,7 @@
 #pragma once
 // The raycast method's form factors with the visibility rays traced by the
 // GPU traversal (cuda/traverse.h) on the scene's triangles flattened into a
-// GpuBvh: the same sample pairs, seeds and contributions as the CPU method
+// GpuBvh: the same sample pairs, seeds, unoccluded values and estimator as the CPU method
 // (radiosity/raycast_samples.h) and the same rays (radiosity/visibility_ray.h),
 // so the matrices differ only where Embree and the GPU traversal disagree on
 // a ray (ties at edges). Rows are split over the GPUs as the Jacobi solve

@@ -124,6 +124,12 @@ class HemicubeFormFactors final : public FormFactorMethod {
 
 }  // namespace
 
+double hemicubeDeltaSum(int resolution) {
+  FormFactorOptions options;
+  options.hemicubeResolution = resolution;
+  return HemicubeFormFactors(RadiosityMesh{}, options).unnormalisedSum();
+}
+
 std::unique_ptr<FormFactorMethod> makeHemicubeFormFactors(const RadiosityMesh& mesh, const FormFactorOptions& options) {
   return std::make_unique<HemicubeFormFactors>(mesh, options);
 }

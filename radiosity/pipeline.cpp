@@ -15,6 +15,7 @@
 #include "radiosity/embree_visibility.h"
 #include "radiosity/gpu_form_factors.h"
 #include "radiosity/gpu_solver.h"
+#include "radiosity/hemicube_subdivision.h"
 #include "radiosity/memory.h"
 #include "radiosity/open_area.h"
 #include "radiosity/solve_status.h"
@@ -62,6 +63,27 @@ void recordCounters(Stats& stats, const FormFactorCounters& c, double seconds) {
     stats.set("form_factors.pairs_exact", std::int64_t(c.pairsExact));
     stats.set("form_factors.pairs_visibility_weighted", std::int64_t(c.pairsWeighted));
   }
+}
+
+/// What the hemicube's error is on this mesh: its delta table's at this
+/// resolution, the subdivision criterion's largest value, and the share of
+/// the transferred power on which F_ij and F_ji disagree (exact factors are
+/// reciprocal, so this is the point estimate's error, seen from both ends).
+void recordHemicubeErrors(Stats& stats, const RadiositySettings& settings, const RadiosityMesh& mesh,
+                          const FormFactorMatrix& f, std::span<const double> area) {
+  stats.set("form_factors.hemicube_resolution", std::int64_t(settings.hemicubeResolution));
+  stats.set("form_factors.hemicube_delta_error", std::abs(1.0 - hemicubeDeltaSum(settings.hemicubeResolution)));
+  stats.set("form_factors.hemicube_subdivide", settings.hemicubeSubdivide);
+  const std::vector<double> u = hemicubeUnreliability(mesh);
+  stats.set("form_factors.hemicube_max_unreliability", u.empty() ? 0.0 : *std::max_element(u.begin(), u.end()));
+  double differ = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t j = i + 1; j < f.size(); ++j) {
+      const double a = area[i] * f(i, j), b = area[j] * f(j, i);
+      differ += std::abs(a - b);
+      total += a + b;
+    }
+  stats.set("form_factors.hemicube_asymmetry", total > 0.0 ? differ / total : 0.0);
 }
 
 /// Negative or non-finite form factors are a bug in the method, never the scene's doing.
@@ -214,9 +236,13 @@ Result<Solution> solveDense(const Scene& scene, const RadiosityOptions& options,
   recordCounters(stats, counters, since(start));
   const FormFactorChecks checks = checkFormFactors(f, result.system.area);
   recordChecks(stats, checks);
+  if (options.settings.formFactors == FormFactorKind::Hemicube)
+    recordHemicubeErrors(stats, options.settings, result.mesh, f, result.system.area);
   if (Status s = checkNoBadEntries(options.settings.formFactors, checks); !s) return s.error();
   result.checks = checks;
   stats.set("solver.storage", std::string("dense"));
+  // Here rather than only in the solver, so the refusal can say where the element is.
+  if (Status s = checkSolvable(result.system, f, &result.mesh); !s) return s.error();
 
   start = std::chrono::steady_clock::now();
   StatusLine status("solve", options.showProgress);
@@ -330,6 +356,16 @@ RadiosityMesh meshForSolve(const Scene& scene, const RadiosityOptions& options, 
   RadiosityMesh mesh = buildRadiosityMesh(scene, MeshingLimits::from(options.settings), diagnostics,
                                           [&progress](std::size_t done) { progress.advance(done); });
   progress.finish();
+  const RadiositySettings& s = options.settings;
+  if (s.formFactors == FormFactorKind::Hemicube && s.hemicubeSubdivide > 0.0) {
+    const HemicubeSubdivision sub = subdivideForHemicube(mesh, s.hemicubeSubdivide, std::size_t(s.maxElements));
+    if (sub.budgetHit)
+      diagnostics.warn("hemicube_subdivide",
+                       fmt::format("radiosity.hemicube_subdivide {:g} stopped at radiosity.max_elements {} with "
+                                   "elements still {:.3g} times wider than the distance to their nearest patches; "
+                                   "raise max_elements or the threshold",
+                                   s.hemicubeSubdivide, s.maxElements, sub.largest));
+  }
   return mesh;
 }
 

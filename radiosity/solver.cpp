@@ -114,7 +114,7 @@ void OnDemandColumns::column(std::size_t i, std::span<double> out) {
   for (std::size_t j = 0; j < out.size(); ++j) out[j] = area_[j] > 0.0 ? area_[i] * double(row_[j]) / area_[j] : 0.0;
 }
 
-Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f) {
+Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f, const RadiosityMesh* mesh) {
   const std::size_t n = system.size();
   if (n == 0) return {};
   // Each row summed in order of j, as one add chain; eight rows at a time, so
@@ -135,16 +135,40 @@ Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f) {
     for (; i < rows.end(); ++i)
       for (float fij : f.row(i)) rowSum[i] += fij;
   });
-  DVec3 leastLoss(std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < n; ++i) leastLoss = glm::min(leastLoss, DVec3(1.0) - system.reflectance[i] * rowSum[i]);
-  for (int c = 0; c < 3; ++c)
-    if (leastLoss[c] <= 1e-6)
-      return Error{fmt::format(
-          "no steady state exists: in the {} channel every element reflects all the light it receives and the "
-          "scene is closed (reflectance 1 with form-factor rows summing to 1), so radiosity grows without bound; "
-          "lower the reflectance below 1 (0.999 still solves) or open the scene",
-          c == 0 ? "red" : c == 1 ? "green" : "blue")};
-  return {};
+  // The element and channel that reflect the largest multiple of what they receive.
+  std::size_t worst = 0;
+  int channel = 0;
+  double most = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      if (system.reflectance[i][c] * rowSum[i] > most) {
+        most = system.reflectance[i][c] * rowSum[i];
+        worst = i;
+        channel = c;
+      }
+  if (1.0 - most > 1e-6) return {};
+  const double rho = system.reflectance[worst][channel];
+  const double sum = rowSum[worst];
+  const char* channelName = channel == 0 ? "red" : channel == 1 ? "green" : "blue";
+  std::string where = fmt::format("element {}", worst);
+  if (mesh && worst < mesh->size()) {
+    const Element& e = mesh->elements[worst];
+    where += fmt::format(" (patch {}, centroid {:.6g} {:.6g} {:.6g})", e.patch, e.centroid.x, e.centroid.y,
+                         e.centroid.z);
+  }
+  if (sum > 1.0 + FormFactorChecks::kRowSumSlack)
+    return Error{fmt::format(
+        "no steady state exists: in the {} channel {} has form factors summing to {:.6g}, more than the 1 a closed "
+        "scene allows, and with its reflectance {:.6g} it reflects {:.6g} times the light it receives, so radiosity "
+        "grows without bound. The excess is the form-factor method's error on this mesh: use a finer mesh "
+        "(radiosity.max_element_edge), more samples (radiosity.raycast_samples, radiosity.hemicube_resolution) or "
+        "--form-factors analytic",
+        channelName, where, sum, rho, most)};
+  return Error{fmt::format(
+      "no steady state exists: in the {} channel {} reflects {:.6g} times the light it receives (reflectance {:.6g}, "
+      "form-factor row sum {:.6g}: the scene is closed around it), so radiosity grows without bound; lower the "
+      "reflectance below {:.6g} (0.999 still solves) or open the scene",
+      channelName, where, most, rho, sum, rho)};
 }
 
 

@@ -113,10 +113,14 @@ class OnDemandColumns final : public FormFactorColumns {
   std::uint64_t rowsComputed_ = 0;
 };
 
-/// Refuses systems with no steady state: some channel in which every element
-/// reflects all it receives (rho_i * rowSum_i >= 1 - 1e-6), as rho = 1 in a
-/// closed scene does.
-Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f);
+/// Refuses systems with no steady state: an element that reflects all it
+/// receives in some channel (rho_i * rowSum_i >= 1 - 1e-6), as rho = 1 in a
+/// closed scene does, or form-factor rows summing past 1 / rho. The message
+/// names the element with the largest rho * rowSum (with its patch and
+/// centroid when `mesh` is given), its row sum and reflectance, and the fix:
+/// a lower reflectance where the row sum is 1, better form factors where it
+/// is above 1.
+Status checkSolvable(const RadiositySystem& system, const FormFactorMatrix& f, const RadiosityMesh* mesh = nullptr);
 
 Result<Solution> solveJacobi(const RadiositySystem& system, const FormFactorMatrix& f, const SolveOptions& options);
 Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFactorMatrix& f,

@@ -22,7 +22,7 @@ Bounds exactBounds(const std::vector<Vec3>& triangles, const RadiosityMesh& mesh
                    double margin, std::size_t i, std::size_t j) {
   RaycastSampler::Scratch scratch;
   std::vector<RaycastSample> samples;
-  sampler.pairSamples(i, j, scratch, samples);
+  const double unoccluded = sampler.pairSamples(i, j, scratch, samples);
   std::vector<std::uint8_t> low(samples.size()), high(samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const std::optional<Ray> ray =
@@ -36,7 +36,7 @@ Bounds exactBounds(const std::vector<Vec3>& triangles, const RadiosityMesh& mesh
     low[k] = mayBeVisible && !mayBeOccluded ? 1 : 0;
     high[k] = mayBeVisible ? 1 : 0;
   }
-  return {sumVisibleContributions(samples, low), sumVisibleContributions(samples, high)};
+  return {raycastFormFactor(unoccluded, samples, low), raycastFormFactor(unoccluded, samples, high)};
 }
 
 bool within(double value, const Bounds& b, double tolerance) {

@@ -38,6 +38,7 @@ struct RadiosityArgs {
   std::optional<double> maxElementEdge;
   std::optional<double> tessellationTolerance;
   std::optional<int> hemicubeResolution;
+  std::optional<double> hemicubeSubdivide;
   std::optional<int> raycastSamples;
   std::optional<std::int64_t> seed;
   std::optional<double> adaptiveThreshold;
@@ -60,6 +61,7 @@ void applyOverrides(const RadiosityArgs& a, RadiositySettings& s) {
   if (a.maxElementEdge) s.maxElementEdge = *a.maxElementEdge;
   if (a.tessellationTolerance) s.tessellationTolerance = *a.tessellationTolerance;
   if (a.hemicubeResolution) s.hemicubeResolution = *a.hemicubeResolution;
+  if (a.hemicubeSubdivide) s.hemicubeSubdivide = *a.hemicubeSubdivide;
   if (a.raycastSamples) s.raycastSamples = *a.raycastSamples;
   if (a.adaptiveThreshold) s.adaptiveThreshold = *a.adaptiveThreshold;
   if (a.adaptivePasses) s.adaptivePasses = *a.adaptivePasses;
@@ -203,6 +205,10 @@ Runner addRadiosityCommand(CLI::App& app) {
   cmd->add_option("--hemicube-resolution", args->hemicubeResolution,
                   note("Pixels along the hemicube's top face (even)", d.hemicubeResolution))
       ->check(within(kHemicubeResolution));
+  cmd->add_option("--hemicube-subdivide", args->hemicubeSubdivide,
+                  note("Hemicube: split elements wider than this times the distance to their nearest patches (0: off)",
+                       d.hemicubeSubdivide))
+      ->check(within(kHemicubeSubdivide));
   cmd->add_option("--raycast-samples", args->raycastSamples,
                   note("Sample pairs per element pair (raycast); visibility rays per point (analytic)", d.raycastSamples))
       ->check(within(kRaycastSamples));
