@@ -97,7 +97,7 @@ void RaycastSampler::receiverRule(std::size_t i, Scratch& scratch) const {
   for (std::uint32_t k = 0; k < ei.vertexCount; ++k)
     radius = std::max(radius, glm::length(mesh_.corner(ei, k) - ei.centroid));
   scratch.pointsOf = i;
-  scratch.points = elementQuadrature(mesh_, i, side_);
+  scratch.points = elementQuadrature(mesh_, i, std::min(side_, kFarOrder));
   scratch.near.clear();
   scratch.nearEdges.clear();
   for (std::size_t j = 0; j < mesh_.size(); ++j) {
@@ -167,7 +167,7 @@ void RaycastSampler::receiverRule(std::size_t i, Scratch& scratch) const {
     }
   }
   if (heap.size() == 1) {
-    scratch.nearPoints = scratch.points;
+    scratch.nearPoints = elementQuadrature(mesh_, i, side_);
     return;
   }
   std::vector<double> nodes, weights;

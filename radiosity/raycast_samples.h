@@ -65,6 +65,7 @@ class RaycastSampler {
   static constexpr int kMaxCells = 256;
   static constexpr double kNearRadii = 3.0;
   static constexpr int kCellOrder = 3;  // Gauss points per direction on a split cell, at most
+  static constexpr int kFarOrder = 3;   // Gauss points per direction for far elements, at most
 
  private:
   bool straddles(std::size_t j, const Element& ei) const;
