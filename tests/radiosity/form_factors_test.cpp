@@ -131,15 +131,14 @@ TEST(HemicubeFormFactors, CubeFaces) {
   EXPECT_NEAR(adjacent, 0.2000438, 0.2000438 * 2e-3);
 }
 
-// Raycast: 64 jittered sample pairs per element pair, elements of edge 1/4.
-// Noise of about 1%, and Wallace's disk approximation underestimates pairs
-// that share an edge (perpendicular rectangles: 2..7% low, not cured by more
-// samples).
-TEST(RaycastFormFactors, ParallelRectangles) { parallelRectangles({raycast(0.25, 64), {2.5e-2, 5e-3, 1e-3}}); }
+// Raycast: 64 sample pairs per element pair, elements of edge 1/4. Without
+// occluders F is the exact kernel at receiver points (radiosity/raycast.cpp),
+// so what is left is quadrature error: 3e-9..3e-5.
+TEST(RaycastFormFactors, ParallelRectangles) { parallelRectangles({raycast(0.25, 64), {2e-5, 1e-6, 1e-7}}); }
 TEST(RaycastFormFactors, PerpendicularRectangles) {
-  perpendicularRectangles({raycast(0.25, 64), {1e-1, 8e-2, 3e-2}});
+  perpendicularRectangles({raycast(0.25, 64), {1e-4, 1e-5, 1e-5}});
 }
-TEST(RaycastFormFactors, CoaxialDisks) { coaxialDisks({raycast(2.0, 64), {5e-3, 1e-3, 1e-4}}); }
+TEST(RaycastFormFactors, CoaxialDisks) { coaxialDisks({raycast(2.0, 64), {1e-5, 3e-6, 1e-6}}); }
 
 // What a progress bar is advanced by: every row once, from whichever thread
 // computed it, and the matrix the same as without a listener.
