@@ -236,6 +236,17 @@ TEST(HemicubeExtremes, ClosedFurnaceWithSubdivision) {
     std::printf("  hemicube furnace rho=%.3f (%zu elements): rows %.7f..%.7f, largest |B/B_exact - 1| %.2e\n", rho,
                 r->mesh.size(), r->checks->minRowSum, r->checks->maxRowSum, error);
     EXPECT_LT(error, 1e-3) << "rho " << rho;
+    // What --stats says of the hemicube's error on this mesh (docs/outputs.md).
+    const Stats& stats = r->stats;
+    EXPECT_EQ(stats.number("form_factors.hemicube_resolution"), 256.0);
+    EXPECT_EQ(stats.number("form_factors.hemicube_subdivide"), 0.25);
+    EXPECT_LE(stats.number("form_factors.hemicube_max_unreliability"), 0.25);
+    // The midpoint rule over the faces misses the delta integral by O(1/R^2).
+    EXPECT_GT(stats.number("form_factors.hemicube_delta_error"), 0.0);
+    EXPECT_LT(stats.number("form_factors.hemicube_delta_error"), 1e-4);
+    const double asymmetry = stats.number("form_factors.hemicube_asymmetry");
+    EXPECT_GT(asymmetry, 0.0);  // a point estimate is never exactly reciprocal
+    EXPECT_LT(asymmetry, 0.05);
   }
 }
 
