@@ -18,6 +18,7 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
   python3-matplotlib   # tools/studies plots (pulls in numpy)
+  clang-14 libfuzzer-14-dev  # tools/fuzz.sh: the libFuzzer targets under ASan + UBSan
 )
 
 missing=()
