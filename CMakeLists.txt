@@ -1,9 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
-project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+project(penumbra VERSION 0.2.0 LANGUAGES CXX)
 
 # Options a user or CI sets; everything else follows from them.
 option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The public API (api/, Penumbra::penumbra) as a shared library that exports
+# only its own symbols; OFF makes it a static library like the others.
+option(PENUMBRA_SHARED "Build the public API library (Penumbra::penumbra) as a shared library" ON)
 option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
 # Off: images are read and written as .pfm only (engine/image_codecs.h says why).
@@ -48,6 +51,7 @@ add_subdirectory(shading)
 add_subdirectory(raytrace)
 add_subdirectory(radiosity)
 add_subdirectory(cuda)
+add_subdirectory(api)
 # Built only for the tests and tools that link it.
 add_subdirectory(validation EXCLUDE_FROM_ALL)
 add_subdirectory(tools)
@@ -57,4 +61,4 @@ if(PENUMBRA_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+include(cmake/PenumbraPackage.cmake)

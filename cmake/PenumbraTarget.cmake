@@ -31,7 +31,7 @@ function(penumbra_library name)
     target_link_libraries(penumbra_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     penumbra_warnings(penumbra_${name})
   endif()
-  install(TARGETS penumbra_${name} EXPORT penumbraTargets
+  install(TARGETS penumbra_${name} EXPORT PenumbraTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/${name})
 endfunction()

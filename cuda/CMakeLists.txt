@@ -61,6 +61,6 @@ add_library(penumbra::cuda ALIAS penumbra_cuda)
 set_target_properties(penumbra_cuda PROPERTIES EXPORT_NAME cuda)
 target_include_directories(penumbra_cuda PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/penumbra>)
 penumbra_warnings(penumbra_cuda)
-install(TARGETS penumbra_cuda EXPORT penumbraTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS penumbra_cuda EXPORT PenumbraTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # Its headers under include/penumbra/cuda/, as every library's (radiosity/'s include them).
 install(FILES ${cuda_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra/cuda)

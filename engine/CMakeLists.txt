@@ -10,13 +10,16 @@ if(PENUMBRA_OPENIMAGEIO)
   target_include_directories(penumbra_oiio PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(penumbra_oiio PRIVATE glm::glm OpenImageIO::OpenImageIO fmt::fmt)
   target_compile_definitions(penumbra_oiio PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
-  set_target_properties(penumbra_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden)
+  # Where an install puts it, relative to the build tree as to the prefix
+  # (oiio_plugin_loader.cpp finds it from the binary that loads it).
+  set_target_properties(penumbra_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/penumbra)
   penumbra_warnings(penumbra_oiio)
   add_dependencies(penumbra_engine penumbra_oiio)
   target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_HAS_OPENIMAGEIO=1)
   target_compile_definitions(penumbra_engine PRIVATE
-    PENUMBRA_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:penumbra_oiio>"
-    PENUMBRA_OIIO_PLUGIN_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra/$<TARGET_FILE_NAME:penumbra_oiio>")
+    PENUMBRA_OIIO_PLUGIN_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+    PENUMBRA_OIIO_PLUGIN_NAME="$<TARGET_FILE_NAME:penumbra_oiio>")
   install(TARGETS penumbra_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra)
 else()
   target_compile_definitions(penumbra_engine PUBLIC PENUMBRA_HAS_OPENIMAGEIO=0)

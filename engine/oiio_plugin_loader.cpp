@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -19,16 +20,37 @@ struct LoadedPlugin {
   std::string problem;  // why there is no table
 };
 
-/// Where the plugin may be, most specific first: the environment, this
-/// build's tree, the installed library folder.
+/// The folder of the binary that holds this code (the executable, or the
+/// shared library the engine is linked into), and the executable's.
+std::vector<std::filesystem::path> binaryFolders() {
+  std::vector<std::filesystem::path> folders;
+  std::error_code ec;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&binaryFolders), &info) && info.dli_fname && *info.dli_fname) {
+    const std::filesystem::path self = std::filesystem::canonical(info.dli_fname, ec);
+    if (!ec) folders.push_back(self.parent_path());
+  }
+  const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe", ec);
+  if (!ec && (folders.empty() || folders.front() != exe.parent_path())) folders.push_back(exe.parent_path());
+  return folders;
+}
+
+/// Where the plugin may be, most specific first: the environment, then
+/// LIBDIR/penumbra/ beside or above the binary holding this code. The build
+/// tree puts it where an install does (PREFIX/LIBDIR/penumbra), so that the
+/// one rule finds it from the build's and the installed library and programs
+/// alike and no absolute path is compiled in: a library in PREFIX/LIBDIR has
+/// it in penumbra/, a program in PREFIX/bin or a test in BUILD/tests/x two
+/// levels up.
 std::vector<std::string> candidatePaths() {
   std::vector<std::string> paths;
   if (const char* env = std::getenv("PENUMBRA_OIIO_PLUGIN"); env && *env) paths.emplace_back(env);
-#ifdef PENUMBRA_OIIO_PLUGIN_BUILD_PATH
-  paths.emplace_back(PENUMBRA_OIIO_PLUGIN_BUILD_PATH);
-#endif
-#ifdef PENUMBRA_OIIO_PLUGIN_INSTALL_PATH
-  paths.emplace_back(PENUMBRA_OIIO_PLUGIN_INSTALL_PATH);
+#ifdef PENUMBRA_OIIO_PLUGIN_NAME
+  for (const std::filesystem::path& folder : binaryFolders()) {
+    paths.push_back((folder / "penumbra" / PENUMBRA_OIIO_PLUGIN_NAME).string());
+    for (const std::filesystem::path& up : {folder.parent_path(), folder.parent_path().parent_path()})
+      paths.push_back((up / PENUMBRA_OIIO_PLUGIN_LIBDIR / "penumbra" / PENUMBRA_OIIO_PLUGIN_NAME).string());
+  }
 #endif
   return paths;
 }

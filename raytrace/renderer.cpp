@@ -178,6 +178,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     Progress progress("render", pixels * context.samplesPerPixel, "samples", options.showProgress);
     tbb::enumerable_thread_specific<ThreadState> perThread;
     const auto cancelled = [&] { return options.cancel && options.cancel->requested(); };
+    std::atomic<std::uint64_t> samplesDone{0};
     const Clock::time_point renderStart = Clock::now();
     for (const auto& [sampleBegin, sampleEnd] : passes) {
       std::atomic<std::size_t> tilesDone{0};
@@ -194,8 +195,11 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
           thread.rays += tile.buffer.rays;
           tile.buffer.rays = RayCounters{};
           if (tileStates.empty()) thread.rejectedSamples += tile.buffer.film.rejectedSamples();
-          progress.advance(std::uint64_t(tiles[t].width()) * std::uint64_t(tiles[t].height()) *
-                           (sampleEnd - sampleBegin));
+          const std::uint64_t samples =
+              std::uint64_t(tiles[t].width()) * std::uint64_t(tiles[t].height()) * (sampleEnd - sampleBegin);
+          progress.advance(samples);
+          if (options.onProgress)
+            options.onProgress(samplesDone.fetch_add(samples) + samples, pixels * context.samplesPerPixel);
           tilesDone.fetch_add(1, std::memory_order_relaxed);
         }
       });

@@ -42,6 +42,9 @@ struct RenderOptions {
   double timeLimitSeconds = 0.0;
   /// Set from elsewhere to stop at the next tile; the image holds what is done.
   const CancelToken* cancel = nullptr;
+  /// Called from the worker threads after each tile with the samples done
+  /// and the samples asked for over the window; it must be thread-safe and quick.
+  std::function<void(std::uint64_t done, std::uint64_t total)> onProgress;
 };
 
 /// Why an image holds fewer samples than asked for.

@@ -40,3 +40,9 @@ endif()
 # what it includes. The graph is written once, in tools/check_layers.sh.
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers PROPERTIES LABELS layers)
+
+# The installed package as a consumer sees it (tests/package/run.sh); it
+# installs what the build made, so it needs no build of its own beyond the
+# small consumer project.
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package PROPERTIES LABELS package TIMEOUT 600)

@@ -12,8 +12,10 @@ set -euo pipefail
 root=${1:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}
 cd "$root"
 
-#   engine <- csg, shading <- raytrace, cuda <- radiosity <- validation <- tools
+#   engine <- csg, shading <- raytrace, cuda <- radiosity <- validation, api <- tools
 # validation/ is linked by tests and tools only: no library folder may include it.
+# api/ is the public API: its installed header includes nothing of ours, so
+# it links every folder PRIVATE; its other headers are its sources' own.
 declare -A layers=(
   [engine]=""
   [csg]="engine"
@@ -22,8 +24,13 @@ declare -A layers=(
   [cuda]="engine shading"
   [radiosity]="engine csg raytrace cuda"
   [validation]="engine cuda radiosity"
+  [api]="engine raytrace cuda radiosity"
 )
-order=(engine csg shading raytrace cuda radiosity validation)
+order=(engine csg shading raytrace cuda radiosity validation api)
+# Folders whose only public headers are these (the rest count as sources).
+declare -A public_headers=(
+  [api]="api/penumbra.h"
+)
 failures=0
 fail() {
   echo "layers: $*" >&2
@@ -53,6 +60,15 @@ for folder in "${order[@]}"; do
   allowed=" $folder ${layers[$folder]} "
   mapfile -t headers < <(find "$folder" -name '*.h' | sort)
   mapfile -t sources < <(find "$folder" \( -name '*.cpp' -o -name '*.cu' -o -name '*.cuh' \) | sort)
+  if [[ -n "${public_headers[$folder]:-}" ]]; then
+    read -ra public <<<"${public_headers[$folder]}"
+    for h in "${headers[@]}"; do [[ " ${public[*]} " == *" $h "* ]] || sources+=("$h"); done
+    headers=("${public[@]}")
+    for h in "${public[@]}"; do
+      grep -qE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$h" &&
+        fail "$h is installed for users and includes a header of ours; it must stand alone"
+    done
+  fi
 
   # Every include names a folder of the layer's list.
   while IFS=: read -r file line text; do
