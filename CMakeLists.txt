@@ -7,6 +7,7 @@ option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 # The public API (api/, Penumbra::penumbra) as a shared library that exports
 # only its own symbols; OFF makes it a static library like the others.
 option(PENUMBRA_SHARED "Build the public API library (Penumbra::penumbra) as a shared library" ON)
+option(PENUMBRA_PYTHON "Build the Python module penumbra (python/) when pybind11 is found" ON)
 option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
 # Off: images are read and written as .pfm only (engine/image_codecs.h says why).
@@ -52,6 +53,9 @@ add_subdirectory(raytrace)
 add_subdirectory(radiosity)
 add_subdirectory(cuda)
 add_subdirectory(api)
+if(PENUMBRA_PYTHON)
+  add_subdirectory(python)
+endif()
 # Built only for the tests and tools that link it.
 add_subdirectory(validation EXCLUDE_FROM_ALL)
 add_subdirectory(tools)

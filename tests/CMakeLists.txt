@@ -46,3 +46,11 @@ set_tests_properties(layers PROPERTIES LABELS layers)
 # small consumer project.
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package PROPERTIES LABELS package TIMEOUT 600)
+
+# The Python module against the CLI (tests/python/, pytest with the
+# interpreter the module was built for).
+if(TARGET penumbra_python)
+  add_test(NAME python COMMAND ${PENUMBRA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PENUMBRA_PYTHON_DIR};PENUMBRA_CLI=$<TARGET_FILE:penumbra>;PENUMBRA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

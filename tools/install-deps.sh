@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # benchmarks
   python3-matplotlib   # tools/studies plots (pulls in numpy)
+  python3-dev pybind11-dev python3-pybind11  # the Python module (python/)
+  python3-numpy python3-pytest  # its arrays and its tests
 )
 
 missing=()

@@ -32,4 +32,11 @@ scenes=$prefix/share/penumbra/scenes
 # The installed CLI finds its OpenImageIO plugin in the moved prefix.
 "$prefix/bin/penumbra" render "$scenes/cornell-box.json" --resolution 16x16 --spp 1 --integrator path -q -o "$work/cli.png"
 test -s "$work/cli.png"
+# The Python module, when built, is installed into the prefix's site-packages and imports from there.
+module=$(find "$prefix" -path '*-packages/penumbra*.so' | head -n 1)
+if [[ -n "$module" ]]; then
+  PYTHONPATH=$(dirname "$module") /usr/bin/python3 -c \
+    "import penumbra, sys; s = penumbra.load_file(sys.argv[1], ['camera.resolution=[8,8]', 'render.integrator=raycast']); assert penumbra.render(s)['image'].shape == (8, 8, 3)" \
+    "$scenes/cornell-box.json"
+fi
 echo "package: installed, relocated, found by find_package(Penumbra) and run"
