@@ -218,12 +218,21 @@ struct RadiosityOptions {
   std::optional<CancelToken> cancel;
 };
 
+/// One reported solver iteration (the CLI's --report row).
+struct Iteration {
+  int iteration = 0;
+  double residual = 0.0;  // relative residual ||B - E - rho F B|| / ||B||
+  double unshot = 0.0;    // southwell's unshot power; NaN for the other solvers
+  double seconds = 0.0;   // since the solve began
+};
+
 struct PENUMBRA_API Radiosity {
   /// Per element, 3 doubles each: centre, unit normal, radiosity B (W/m^2
   /// per channel when the scene is in metres), emission E, reflectance rho.
   std::vector<double> centres, normals, radiosity, emission, reflectance;
   std::vector<double> areas;
-  std::vector<double> residuals;  // relative residual after each reported iteration
+  std::vector<std::uint32_t> patches;  // the scene patch each element was split from
+  std::vector<Iteration> history;      // every reported iteration, in order
   int iterations = 0;
   double residual = 0.0;
   bool converged = false;

@@ -51,11 +51,13 @@ Result<Radiosity> solveRadiosity(const Scene& scene, const RadiosityOptions& o) 
       push(out.centres, e.centroid);
       push(out.normals, e.normal);
       out.areas.push_back(r.system.area[i]);
+      out.patches.push_back(e.patch);
       push(out.radiosity, r.solution.radiosity[i]);
       push(out.emission, r.system.emission[i]);
       push(out.reflectance, r.system.reflectance[i]);
     }
-    for (const IterationReport& report : r.solution.reports) out.residuals.push_back(report.residual);
+      for (const IterationReport& report : r.solution.reports)
+      out.history.push_back({report.iteration, report.residual, report.unshot, report.seconds});
     out.iterations = r.solution.iterations;
     out.residual = r.solution.residual;
     out.converged = r.solution.converged;

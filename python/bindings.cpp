@@ -118,7 +118,20 @@ py::dict radiosity(const pa::Scene& scene, const std::string& formFactors, const
   d["B"] = doubles(s->radiosity, {n, 3});
   d["E"] = doubles(s->emission, {n, 3});
   d["rho"] = doubles(s->reflectance, {n, 3});
-  d["residuals"] = doubles(s->residuals, {py::ssize_t(s->residuals.size())});
+  d["patches"] = py::array_t<std::uint32_t>(n, s->patches.data());
+  const auto k = py::ssize_t(s->history.size());
+  py::array_t<int> iterationNumbers(k);
+  py::array_t<double> residuals(k), unshot(k), seconds(k);
+  for (py::ssize_t i = 0; i < k; ++i) {
+    iterationNumbers.mutable_at(i) = s->history[std::size_t(i)].iteration;
+    residuals.mutable_at(i) = s->history[std::size_t(i)].residual;
+    unshot.mutable_at(i) = s->history[std::size_t(i)].unshot;
+    seconds.mutable_at(i) = s->history[std::size_t(i)].seconds;
+  }
+  d["iteration_numbers"] = iterationNumbers;
+  d["residuals"] = residuals;
+  d["unshot"] = unshot;
+  d["iteration_seconds"] = seconds;
   d["iterations"] = s->iterations;
   d["residual"] = s->residual;
   d["converged"] = s->converged;

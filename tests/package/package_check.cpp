@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   auto solved = penumbra::api::solveRadiosity(scene.value(), solve);
   check(solved.ok(), "its radiosity solves: " + solved.message());
   if (!solved) return 1;
-  check(solved->converged && !solved->residuals.empty(), "converged, with a residual history");
+  check(solved->converged && !solved->history.empty() && solved->history.back().residual <= 1e-9, "converged, with a residual history");
   check(solved->centres.size() == 3 * solved->size() && solved->radiosity.size() == 3 * solved->size(),
         std::to_string(solved->size()) + " elements, three numbers each");
   for (int c = 0; c < 3; ++c) {

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Convergence of the radiosity solvers and form-factor methods on the Cornell box.
 
-Runs `penumbra radiosity` on scenes/cornell-box.json and writes, under --out:
+Solves scenes/cornell-box.json through the Python module `penumbra` of the build tree
+--build (BUILD/python; docs/embedding.md) and writes, under --out:
   *_solvers.csv / .png        residual against iteration for jacobi, gauss-seidel, southwell
   *_form_factors.csv / .png   error against element count and against seconds for
                               hemicube, raycast and analytic form factors
@@ -10,8 +11,8 @@ block faces, light), of each patch's area-mean radiosity B from a fine reference
 analytic form factors, Gauss-Seidel to 1e-9, at the finest element area (--reference-area).
 Patch means compare meshes of different element counts; the element-level detail is not scored.
 
-  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra            # under a minute on 2 cores
-  tools/studies/radiosity_convergence.py --penumbra build/tools/penumbra --quick    # a few seconds
+  tools/studies/radiosity_convergence.py --build build            # under a minute on 2 cores
+  tools/studies/radiosity_convergence.py --build build --quick    # a few seconds
 
 Needs Debian's python3-matplotlib (which brings numpy); run it with /usr/bin/python3.
 """
@@ -20,37 +21,29 @@ import csv
 import json
 import math
 import os
-import subprocess
-import tempfile
+import sys
 import time
 
 
-def run(penumbra, scene, workdir, tag, args):
-    stats = os.path.join(workdir, tag + ".json")
-    patches = os.path.join(workdir, tag + "_patches.csv")
-    report = os.path.join(workdir, tag + "_report.csv")
-    cmd = [penumbra, "radiosity", scene, "-q", "--stats", stats, "--patches", patches, "--report", report] + args
+def run(penumbra, scene, **options):
+    """The solve's figures, per-patch means and iteration history, and its wall time."""
     start = time.monotonic()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    r = penumbra.radiosity(scene, **options)
     wall = time.monotonic() - start
-    with open(stats) as f:
-        figures = json.load(f)
-    with open(report) as f:
-        rows = list(csv.DictReader(f))
-    return figures, read_patch_means(patches), rows, wall
+    history = [{"iteration": int(i), "residual": float(res), "unshot": "" if math.isnan(u) else f"{u:.9g}",
+                "seconds": float(sec)}
+               for i, res, u, sec in zip(r["iteration_numbers"], r["residuals"], r["unshot"], r["iteration_seconds"])]
+    return json.loads(r["stats"]), patch_means(r), history, wall
 
 
-def read_patch_means(path):
+def patch_means(r):
     """Per patch: (area, area-mean B as (r, g, b))."""
     sums = {}
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            a = float(row["area"])
-            b = [float(row["b_r"]), float(row["b_g"]), float(row["b_b"])]
-            s = sums.setdefault(int(row["patch"]), [0.0, [0.0, 0.0, 0.0]])
-            s[0] += a
-            for c in range(3):
-                s[1][c] += a * b[c]
+    for p, a, b in zip(r["patches"], r["areas"], r["B"]):
+        s = sums.setdefault(int(p), [0.0, [0.0, 0.0, 0.0]])
+        s[0] += a
+        for c in range(3):
+            s[1][c] += a * b[c]
     return {p: (a, [v / a for v in b]) for p, (a, b) in sums.items()}
 
 
@@ -67,7 +60,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.dirname(os.path.dirname(here))
-    parser.add_argument("--penumbra", default=os.path.join(root, "build", "tools", "penumbra"))
+    parser.add_argument("--build", default=os.path.join(root, "build"), help="the build tree whose python/ holds the module")
+    parser.add_argument("--penumbra", help="the CLI of a build tree: its build tree is --build (the older form)")
     parser.add_argument("--scene", default=os.path.join(root, "scenes", "cornell-box.json"))
     parser.add_argument("--quick", action="store_true", help="coarser meshes and reference")
     parser.add_argument("--reference-area", type=float, default=None, help="element area of the reference (default 1250, quick 2500)")
@@ -88,34 +82,33 @@ def main():
     methods = ["hemicube", "raycast", "analytic"]
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
 
-    with tempfile.TemporaryDirectory() as work:
-        # Solvers: the same F (analytic), residual per iteration.
-        solver_rows = []
-        for solver in ["jacobi", "gauss-seidel", "southwell"]:
-            iterations = "20000" if solver == "southwell" else "2000"
-            _, _, report, _ = run(args.penumbra, args.scene, work, "solver_" + solver,
-                                  ["--form-factors", "analytic", "--solver", solver, "--tolerance", "1e-10",
-                                   "--max-iterations", iterations, "--max-element-area", str(solver_area)])
-            for r in report:
-                solver_rows.append({"solver": solver, "iteration": int(r["iteration"]), "residual": float(r["residual"]),
-                                    "unshot": r["unshot"], "seconds": float(r["seconds"])})
-            print(f"{solver}: {len(report)} iterations to residual {report[-1]['residual']}")
+    build = os.path.dirname(os.path.dirname(os.path.abspath(args.penumbra))) if args.penumbra else args.build
+    sys.path.insert(0, os.path.join(build, "python"))
+    import penumbra
 
-        _, reference, _, _ = run(args.penumbra, args.scene, work, "reference",
-                                 ["--form-factors", "analytic", "--solver", "gauss-seidel", "--tolerance", "1e-9",
-                                  "--max-element-area", str(reference_area)])
-        ff_rows = []
-        for method in methods:
-            for area in areas:
-                figures, means, _, wall = run(args.penumbra, args.scene, work, f"{method}_{area}",
-                                              ["--form-factors", method, "--solver", "gauss-seidel", "--tolerance", "1e-8",
-                                               "--max-element-area", str(area)])
-                row = {"method": method, "max_element_area": area, "elements": figures["mesh"]["elements"],
-                       "form_factor_seconds": figures["form_factors"]["seconds"],
-                       "seconds": figures["mesh"]["seconds"] + figures["form_factors"]["seconds"]
-                       + figures["solver"]["seconds"], "wall_seconds": wall, "error": patch_error(means, reference)}
-                ff_rows.append(row)
-                print(f"{method} area {area}: {row['elements']} elements, {row['seconds']:.2f} s, error {row['error']:.4f}")
+    scene = penumbra.load_file(args.scene)
+    # Solvers: the same F (analytic), residual per iteration.
+    solver_rows = []
+    for solver in ["jacobi", "gauss-seidel", "southwell"]:
+        iterations = 20000 if solver == "southwell" else 2000
+        _, _, report, _ = run(penumbra, scene, form_factors="analytic", solver=solver, tolerance=1e-10,
+                              max_iterations=iterations, max_element_area=solver_area)
+        solver_rows += [{"solver": solver, **r} for r in report]
+        print(f"{solver}: {len(report)} iterations to residual {report[-1]['residual']:.9g}")
+
+    _, reference, _, _ = run(penumbra, scene, form_factors="analytic", solver="gauss-seidel", tolerance=1e-9,
+                             max_element_area=reference_area)
+    ff_rows = []
+    for method in methods:
+        for area in areas:
+            figures, means, _, wall = run(penumbra, scene, form_factors=method, solver="gauss-seidel", tolerance=1e-8,
+                                          max_element_area=area)
+            row = {"method": method, "max_element_area": area, "elements": figures["mesh"]["elements"],
+                   "form_factor_seconds": figures["form_factors"]["seconds"],
+                   "seconds": figures["mesh"]["seconds"] + figures["form_factors"]["seconds"]
+                   + figures["solver"]["seconds"], "wall_seconds": wall, "error": patch_error(means, reference)}
+            ff_rows.append(row)
+            print(f"{method} area {area}: {row['elements']} elements, {row['seconds']:.2f} s, error {row['error']:.4f}")
 
     with open(args.out + "_solvers.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["solver", "iteration", "residual", "unshot", "seconds"])

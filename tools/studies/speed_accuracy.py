@@ -7,34 +7,24 @@ Renders scenes/cornell-glass.json with the Whitted integrator over max-depth
 reference rendered in the same run. Writes a CSV table, a markdown table and a
 PNG plot (render time against RMSE and relative L2).
 
-  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra           # 512x512, some 25 minutes on 2 cores
-  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --quick   # 128x128, about a minute on 2 cores
-  tools/studies/speed_accuracy.py --penumbra build/tools/penumbra --size 256 --reference-spp 2048 \
+  tools/studies/speed_accuracy.py --build build           # 512x512, some 25 minutes on 2 cores
+  tools/studies/speed_accuracy.py --build build --quick   # 128x128, about a minute on 2 cores
+  tools/studies/speed_accuracy.py --build build --size 256 --reference-spp 2048 \
       --out bench/speed_accuracy_256   # every setting of the full study at 256x256, some 10 minutes on 2 cores
 
-Needs Debian's python3-matplotlib (tools/install-deps.sh installs it), which brings numpy;
-run it with /usr/bin/python3 (the shebang) where another python3 comes first on PATH.
+It renders through the Python module `penumbra` of the build tree --build
+(BUILD/python; docs/embedding.md). Needs Debian's python3-matplotlib
+(tools/install-deps.sh installs it), which brings numpy; run it with
+/usr/bin/python3 (the shebang) where another python3 comes first on PATH.
 """
 import argparse
 import csv
 import json
 import math
 import os
-import subprocess
 import sys
-import tempfile
 
 import numpy as np
-
-
-def read_pfm(path):
-    with open(path, "rb") as f:
-        kind = f.readline().strip()
-        width, height = (int(v) for v in f.readline().split())
-        scale = float(f.readline())
-        channels = 3 if kind == b"PF" else 1
-        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
-    return data.reshape(height, width, channels).astype(np.float64)
 
 
 def errors(image, reference):
@@ -48,7 +38,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.dirname(os.path.dirname(here))
-    parser.add_argument("--penumbra", default=os.path.join(root, "build", "tools", "penumbra"))
+    parser.add_argument("--build", default=os.path.join(root, "build"), help="the build tree whose python/ holds the module")
+    parser.add_argument("--penumbra", help="the CLI of a build tree: its build tree is --build (the older form)")
     parser.add_argument("--scene", default=os.path.join(root, "scenes", "cornell-glass.json"))
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--quick", action="store_true", help="128x128, fewer settings, a 1024-spp reference")
@@ -65,40 +56,32 @@ def main():
     spps = [1, 4, 16, 64] if args.quick else [1, 4, 16, 64, 256, 1024]
     reference_spp = args.reference_spp or (1024 if args.quick else 8192)
 
-    with open(args.scene) as f:
-        scene = json.load(f)
-    scene["camera"]["resolution"] = [size, size]
-    work = tempfile.mkdtemp(prefix="penumbra-study-")
-    scene_path = os.path.join(work, "scene.json")
-    # Relative paths in the scene (meshes) stay valid next to the original.
-    scene["$schema"] = "penumbra.schema.json"
-    with open(scene_path, "w") as f:
-        json.dump(scene, f)
-    args.scene = scene_path
+    build = os.path.dirname(os.path.dirname(os.path.abspath(args.penumbra))) if args.penumbra else args.build
+    sys.path.insert(0, os.path.join(build, "python"))
+    import penumbra
 
-    def run(name, extra):
-        image = os.path.join(work, name + ".pfm")
-        stats = os.path.join(work, name + ".json")
-        subprocess.run([args.penumbra, "render", args.scene, "-o", image, "--threads", str(args.threads), "--stats",
-                        stats, "-q"] + extra, check=True)
-        with open(stats) as f:
-            return read_pfm(image), json.load(f)
+    scene = penumbra.load_file(args.scene, [f"camera.resolution=[{size},{size}]"])
+
+    def run(integrator, spp, max_depth, seed=-1, min_weight=None):
+        sets = [] if min_weight is None else [f"render.min_weight={min_weight}"]
+        s = penumbra.load_file(args.scene, [f"camera.resolution=[{size},{size}]", *sets]) if sets else scene
+        result = penumbra.render(s, integrator=integrator, spp=spp, max_depth=max_depth, seed=seed,
+                                 threads=args.threads)
+        return result["image"].astype(np.float64), json.loads(result["stats"])
 
     print(f"reference: path, {reference_spp} spp, {size}x{size}", file=sys.stderr)
-    reference, ref_stats = run("reference", ["--integrator", "path", "--spp", str(reference_spp), "--max-depth", "64",
-                                             "--seed", "7"])
+    reference, ref_stats = run("path", reference_spp, 64, seed=7)
     rows = []
     for w in weights:
         for d in depths:
-            image, stats = run(f"whitted-d{d}-w{w}", ["--integrator", "whitted", "--spp", "16", "--max-depth", str(d),
-                                                      "--min-weight", str(w)])
+            image, stats = run("whitted", 16, d, min_weight=w)
             rmse, rel = errors(image, reference)
             rows.append({"integrator": "whitted", "max_depth": d, "min_weight": w, "spp": 16,
                          "seconds": stats["render"]["seconds"], "rays": stats["rays"]["total"],
                          "rmse": rmse, "rel_l2": rel})
             print(rows[-1], file=sys.stderr)
     for s in spps:
-        image, stats = run(f"path-{s}", ["--integrator", "path", "--spp", str(s), "--max-depth", "64"])
+        image, stats = run("path", s, 64)
         rmse, rel = errors(image, reference)
         rows.append({"integrator": "path", "max_depth": 64, "min_weight": 0.0, "spp": s,
                      "seconds": stats["render"]["seconds"], "rays": stats["rays"]["total"], "rmse": rmse,
