@@ -15,7 +15,8 @@ if(NOT pybind11_FOUND)
   message(STATUS "Penumbra: no pybind11 or Python development files; the Python module is not built")
   return()
 endif()
-pybind11_add_module(penumbra_python bindings.cpp)
+# NO_EXTRAS: no link-time optimisation over the engine's libraries, which were not compiled for it.
+pybind11_add_module(penumbra_python NO_EXTRAS bindings.cpp)
 set_target_properties(penumbra_python PROPERTIES OUTPUT_NAME penumbra
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(penumbra_python PRIVATE Penumbra::penumbra)

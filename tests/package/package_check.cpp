@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 
 namespace {
 
@@ -72,6 +73,18 @@ int main(int argc, char** argv) {
   const Mean left = columns(image.value(), 1, 6), right = columns(image.value(), 58, 63);
   check(left.r > 2 * left.g && left.r > 2 * left.b, "the left wall is red");
   check(right.g > 1.5 * right.r && right.g > 1.5 * right.b, "the right wall is green");
+
+  // One scene rendered from two threads at once gives each the serial image.
+  penumbra::api::RenderOptions quick;
+  quick.spp = 4;
+  auto serial = penumbra::api::render(scene.value(), quick);
+  penumbra::api::Result<penumbra::api::Image> a = penumbra::api::Status::error("not run"), b = a;
+  std::thread ta([&] { a = penumbra::api::render(scene.value(), quick); });
+  std::thread tb([&] { b = penumbra::api::render(scene.value(), quick); });
+  ta.join();
+  tb.join();
+  check(serial.ok() && a.ok() && b.ok() && a->rgb == serial->rgb && b->rgb == serial->rgb,
+        "two threads rendering one scene each get the serial image");
 
   penumbra::api::RenderOptions cancelled;
   cancelled.cancel.emplace();
