@@ -178,3 +178,26 @@ def test_ctrl_c_cancels():
     out, _ = p.communicate(timeout=60)
     assert "interrupted" in out
     assert time.monotonic() - start < 10
+
+
+def test_cuda_device_equals_cli(tmp_path, monkeypatch):
+    """device="cuda" runs the CLI's --device cuda renderer; its host backend
+    (PENUMBRA_GPU_BACKEND=host) runs the same stages without a GPU."""
+    monkeypatch.setenv("PENUMBRA_GPU_BACKEND", "host")
+    sets = ["camera.resolution=[16,16]", "render.integrator=whitted", "render.spp=2"]
+    out = tmp_path / "gpu.pfm"
+    subprocess.run([CLI, "render", CORNELL, *[a for s in sets for a in ("--set", s)], "--device", "cuda", "-q", "-o",
+                    str(out)], check=True)
+    image = penumbra.render(penumbra.load_file(CORNELL, sets), device="cuda")["image"]
+    np.testing.assert_array_equal(image, read_pfm(out))
+
+
+def test_csg_from_json_object():
+    b = penumbra.SceneBuilder()
+    b.camera([0, 0, -4], [0, 0, 0], [0, 1, 0], 40, 24, 24).material("white", [0.8, 0.8, 0.8])
+    b.object_json('{"type": "csg", "op": "difference", "material": "white", "children": ['
+                  '{"type": "sphere", "radius": 1}, {"type": "box", "min": [-0.5, -0.5, -2], "max": [0.5, 0.5, 2]}]}')
+    b.point_light("lamp", [0, 0, -3], [10, 10, 10])
+    image = penumbra.render(b.build(), integrator="raycast", spp=1)["image"]
+    # The box drills a square hole through the sphere's middle: the centre sees through it.
+    assert image[12, 12].sum() == 0 and image[12, 5].sum() > 0
