@@ -1,10 +1,14 @@
 cmake_minimum_required(VERSION 3.25)
-project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+project(penumbra VERSION 0.2.0 LANGUAGES CXX)
 
 # Options a user or CI sets; everything else follows from them.
 option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
+# The public API (api/, Penumbra::penumbra) as a shared library that exports
+# only its own symbols; OFF makes it a static library like the others.
+option(PENUMBRA_SHARED "Build the public API library (Penumbra::penumbra) as a shared library" ON)
+option(PENUMBRA_PYTHON "Build the Python module penumbra (python/) when pybind11 is found" ON)
 option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PENUMBRA_BUILD_BENCHMARKS "Build the benchmarks in tools/" ON)
 # Off: images are read and written as .pfm only (engine/image_codecs.h says why).
@@ -49,6 +53,10 @@ add_subdirectory(shading)
 add_subdirectory(raytrace)
 add_subdirectory(radiosity)
 add_subdirectory(cuda)
+add_subdirectory(api)
+if(PENUMBRA_PYTHON)
+  add_subdirectory(python)
+endif()
 # Built only for the tests and tools that link it.
 add_subdirectory(validation EXCLUDE_FROM_ALL)
 add_subdirectory(tools)
@@ -61,4 +69,4 @@ if(PENUMBRA_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+include(cmake/PenumbraPackage.cmake)

@@ -20,7 +20,7 @@ targets=("$@")
 build=build-fuzz
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DPENUMBRA_FUZZ=ON -DPENUMBRA_BUILD_TESTS=OFF -DPENUMBRA_BUILD_BENCHMARKS=OFF -DPENUMBRA_CUDA=OFF \
-  -DPENUMBRA_OPENIMAGEIO=OFF >/dev/null
+  -DPENUMBRA_OPENIMAGEIO=OFF -DPENUMBRA_PYTHON=OFF >/dev/null
 ninja -C "$build" "${targets[@]/#/fuzz_}"
 
 # The scene dictionary is every quoted name of the loader's own tables.

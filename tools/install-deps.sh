@@ -19,6 +19,8 @@ packages=(
   libbenchmark-dev     # benchmarks
   python3-matplotlib   # tools/studies plots (pulls in numpy)
   clang-14 libfuzzer-14-dev  # tools/fuzz.sh: the libFuzzer targets under ASan + UBSan
+  python3-dev pybind11-dev python3-pybind11  # the Python module (python/)
+  python3-numpy python3-pytest  # its arrays and its tests
 )
 
 missing=()
