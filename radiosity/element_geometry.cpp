@@ -76,6 +76,12 @@ std::vector<DVec3> clipPolygonToFront(std::span<const DVec3> polygon, const DVec
 std::vector<QuadraturePoint> polygonQuadrature(std::span<const DVec3> polygon, int order) {
   std::vector<double> nodes, weights;
   gaussLegendre01(order, nodes, weights);
+  return polygonQuadrature(polygon, nodes, weights);
+}
+
+std::vector<QuadraturePoint> polygonQuadrature(std::span<const DVec3> polygon, std::span<const double> nodes,
+                                               std::span<const double> weights) {
+  const int order = int(nodes.size());
   std::vector<QuadraturePoint> points;
   double total = 0.0;
   for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
@@ -98,13 +104,19 @@ std::vector<QuadraturePoint> polygonQuadrature(std::span<const DVec3> polygon, i
 }
 
 std::vector<QuadraturePoint> elementQuadrature(const RadiosityMesh& mesh, std::size_t element, int order) {
+  std::vector<double> nodes, weights;
+  gaussLegendre01(order, nodes, weights);
+  return elementQuadrature(mesh, element, nodes, weights);
+}
+
+std::vector<QuadraturePoint> elementQuadrature(const RadiosityMesh& mesh, std::size_t element,
+                                               std::span<const double> nodes, std::span<const double> weights) {
+  const int order = int(nodes.size());
   const Element& e = mesh.elements[element];
   const DVec3& c0 = mesh.corner(e, 0);
   const DVec3& c1 = mesh.corner(e, 1);
   const DVec3& c2 = mesh.corner(e, 2);
   const DVec3& c3 = e.vertexCount == 4 ? mesh.corner(e, 3) : c2;
-  std::vector<double> nodes, weights;
-  gaussLegendre01(order, nodes, weights);
   std::vector<QuadraturePoint> points;
   double total = 0.0;
   for (int a = 0; a < order; ++a)

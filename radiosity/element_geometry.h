@@ -28,10 +28,15 @@ struct QuadraturePoint {
 /// Gauss-Legendre points of `order` per direction over the element, through
 /// its bilinear map (a triangle is the quad with its last corner doubled).
 std::vector<QuadraturePoint> elementQuadrature(const RadiosityMesh& mesh, std::size_t element, int order);
+/// The same with a rule on [0, 1] from gaussLegendre01, for callers that keep one.
+std::vector<QuadraturePoint> elementQuadrature(const RadiosityMesh& mesh, std::size_t element,
+                                               std::span<const double> nodes, std::span<const double> weights);
 
 /// Gauss points over a planar convex polygon: its fan triangles, each through
 /// the collapsed-quad map; the weights sum to 1 over the polygon.
 std::vector<QuadraturePoint> polygonQuadrature(std::span<const DVec3> polygon, int order);
+std::vector<QuadraturePoint> polygonQuadrature(std::span<const DVec3> polygon, std::span<const double> nodes,
+                                               std::span<const double> weights);
 
 /// The part of a convex polygon in the half-space dot(n, y - x) >= 0 (Sutherland-Hodgman).
 std::vector<DVec3> clipPolygonToFront(std::span<const DVec3> polygon, const DVec3& x, const DVec3& n);

@@ -15,8 +15,10 @@ inline constexpr double kPiD = 3.14159265358979323846;
 inline double parallelRectangles(double a, double b, double c) {
   const double x = a / c, y = b / c;
   const double x2 = x * x, y2 = y * y;
+  // (1 + x2)(1 + y2) / (1 + x2 + y2) is 1 + x2 y2 / (1 + x2 + y2): through
+  // log1p, so that far apart (x, y small) the log keeps its digits.
   return 2.0 / (kPiD * x * y) *
-         (std::log(std::sqrt((1 + x2) * (1 + y2) / (1 + x2 + y2))) + x * std::sqrt(1 + y2) * std::atan(x / std::sqrt(1 + y2)) +
+         (0.5 * std::log1p(x2 * y2 / (1 + x2 + y2)) + x * std::sqrt(1 + y2) * std::atan(x / std::sqrt(1 + y2)) +
           y * std::sqrt(1 + x2) * std::atan(y / std::sqrt(1 + x2)) - x * std::atan(x) - y * std::atan(y));
 }
 
@@ -31,6 +33,17 @@ inline double perpendicularRectangles(double l, double w, double h) {
   return (W * std::atan(1 / W) + H * std::atan(1 / H) - std::sqrt(S) * std::atan(1 / std::sqrt(S)) +
           0.25 * std::log(a * b * c)) /
          (kPiD * W);
+}
+
+/// Two perpendicular rectangles that touch at one corner only: rectangle 1
+/// (edge l along the shared line, width w) beside rectangle 3 (edge l along
+/// the same line but on the other side of the corner, height h). By C-14
+/// superposition: the floor and the wall extended over both sides share a
+/// common edge 2l, and by symmetry the two diagonal exchanges are equal, so
+/// F_13 = F_C14(2l, w, h) - F_C14(l, w, h) (per unit area of rectangle 1, whose
+/// area is l w; both C-14 values are per unit area of their floors).
+inline double perpendicularRectanglesAtCorner(double l, double w, double h) {
+  return perpendicularRectangles(2 * l, w, h) - perpendicularRectangles(l, w, h);
 }
 
 /// C-41: disk of radius r1 to a coaxial parallel disk of radius r2 at distance h.
