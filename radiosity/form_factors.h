@@ -2,10 +2,11 @@
 // Form factors F_ij between the elements of a RadiosityMesh (see system.h for
 // the reading of the indices), by three methods a user picks between:
 //
-//   analytic  the exact polygon-to-point contour integral (Lambert; Hottel and
-//             Sarofim) averaged over element i by Gauss quadrature; pairs that
-//             probe rays find partly blocked are weighted by the fraction of
-//             visibility rays that get through from each quadrature point.
+//   analytic  exact area-to-area factors of unoccluded pairs (the double
+//             contour integral near, the point-to-polygon one averaged by
+//             Gauss quadrature far); pairs that probe rays find partly
+//             blocked are scaled by the visible share that visibility rays
+//             from Gauss points measure.
 //   hemicube  Cohen and Greenberg's hemicube at element i's centroid: five
 //             z-buffered faces at a configurable resolution, precomputed
 //             delta form factors. Known limits: a point estimate for the whole
@@ -60,7 +61,7 @@ struct FormFactorCounters {
 struct FormFactorOptions {
   int hemicubeResolution = 256;  // pixels along the top face's edge; side faces are half as tall
   int raycastSamples = 16;       // raycast: sample pairs per element pair; analytic: visibility rays per point
-  int quadratureOrder = 3;       // analytic: Gauss points per direction over element i
+  int quadratureOrder = 3;       // analytic: Gauss points per direction for occlusion probes and visible shares
   std::uint64_t seed = 1;
   /// Occlusion for analytic and raycast; null means "nothing is occluded"
   /// (convex or open scenes, and tests). The hemicube needs none.

@@ -6,6 +6,7 @@
 // polygon's centroid. Slow, but it converges to any tolerance for the
 // configurations the tests use (every point of one polygon in front of the
 // other's plane, nothing between them), so it checks the closed forms too.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <span>
@@ -49,8 +50,11 @@ inline double adaptiveGauss(const std::function<double(double)>& f, double a, do
   return adaptiveGauss(f, a, m, 0.5 * tolerance, depth + 1) + adaptiveGauss(f, m, b, 0.5 * tolerance, depth + 1);
 }
 
-/// F from polygon `from` (unit normal nFrom) to polygon `to`, by brute force to about `tolerance` relative.
-inline double bruteForceFormFactor(std::span<const DVec3> from, const DVec3& nFrom, std::span<const DVec3> to,
+/// F from polygon `from` (unit normal nFrom) to what `visible(x)` says of
+/// the other polygon is seen from x (a convex polygon, maybe empty), by brute
+/// force to about `tolerance` relative to the value at from's centroid.
+template <class Visible>
+double bruteForceVisibleFormFactor(std::span<const DVec3> from, const DVec3& nFrom, const Visible& visible,
                                    double tolerance) {
   DVec3 c(0.0);
   for (const DVec3& v : from) c += v;
@@ -59,19 +63,29 @@ inline double bruteForceFormFactor(std::span<const DVec3> from, const DVec3& nFr
   for (std::size_t k = 0; k < from.size(); ++k)
     area += 0.5 * glm::length(glm::cross(from[k] - c, from[(k + 1) % from.size()] - c));
   // The value at the centroid sets the absolute tolerance.
-  const double tol = 0.5 * tolerance * lambertPointToPolygon(c, nFrom, to) / double(from.size());
+  const auto kernel = [&](const DVec3& x) {
+    const std::vector<DVec3> part = visible(x);
+    return part.size() < 3 ? 0.0 : lambertPointToPolygon(x, nFrom, part);
+  };
+  const double tol = 0.5 * tolerance * std::max(kernel(c), 1e-3) / double(from.size());
   double f = 0.0;
   for (std::size_t k = 0; k < from.size(); ++k) {
     // The fan triangle p(u, v) = c + u (e0 + v e1), whose Jacobian is u times twice its area.
     const DVec3 e0 = from[k] - c, e1 = from[(k + 1) % from.size()] - from[k];
     const double twiceArea = glm::length(glm::cross(e0, e1));
     const auto inner = [&](double u) {
-      return u * adaptiveGauss([&](double v) { return lambertPointToPolygon(c + u * (e0 + v * e1), nFrom, to); },
-                               0.0, 1.0, tol);
+      return u * adaptiveGauss([&](double v) { return kernel(c + u * (e0 + v * e1)); }, 0.0, 1.0, tol);
     };
     f += twiceArea / area * adaptiveGauss(inner, 0.0, 1.0, tol);
   }
   return f;
+}
+
+/// F from polygon `from` to polygon `to`, nothing between them.
+inline double bruteForceFormFactor(std::span<const DVec3> from, const DVec3& nFrom, std::span<const DVec3> to,
+                                   double tolerance) {
+  const std::vector<DVec3> all(to.begin(), to.end());
+  return bruteForceVisibleFormFactor(from, nFrom, [&](const DVec3&) { return all; }, tolerance);
 }
 
 }  // namespace penumbra::test

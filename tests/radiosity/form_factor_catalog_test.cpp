@@ -74,6 +74,19 @@ TEST(FormFactorCatalog, ParallelOpposedRectanglesC11) {
   std::printf("  worst relative error %.2e\n", worst);
 }
 
+TEST(FormFactorCatalog, ParallelOpposedRectanglesAcrossTheNearFarSwitch) {
+  // The method switches from the contour integral to the point average at a
+  // distance of a few element sizes: sweep across it finely, where the point
+  // average is least accurate, for a square and a 0.01 strip.
+  worst = 0.0;
+  for (double b : {1.0, 0.01})
+    for (double c = 0.5; c <= 5.0; c += 0.05) {
+      const auto [f01, f10] = analyticPair(floorRect(1, b), ceilingRect(1, b, c));
+      expectRelative(f01, test::parallelRectangles(1, b, c), "1 x " + std::to_string(b) + " at " + std::to_string(c));
+    }
+  std::printf("  worst relative error %.2e\n", worst);
+}
+
 TEST(FormFactorCatalog, PerpendicularRectanglesWithACommonEdgeC14) {
   worst = 0.0;
   // Common edge l = 1, floor width w and wall height h each 0.01..100.
@@ -152,6 +165,50 @@ TEST(FormFactorCatalog, CubeFaces) {
   const auto [adjacent, ignored2] = analyticPair(floorRect(1, 1), wall(0, 1, 1));
   expectRelative(opposite, test::parallelRectangles(1, 1, 1), "cube, opposite faces");
   expectRelative(adjacent, test::perpendicularRectangles(1, 1, 1), "cube, adjacent faces");
+}
+
+/// A screen: the half-plane z = h, x < edge, between a floor and a ceiling.
+class Screen final : public Visibility {
+ public:
+  Screen(double h, double edge) : h_(h), edge_(edge) {}
+  bool visible(const DVec3& a, const DVec3&, const DVec3& b, const DVec3&) const override {
+    if ((a.z - h_) * (b.z - h_) >= 0.0) return true;
+    const double t = (h_ - a.z) / (b.z - a.z);
+    return a.x + t * (b.x - a.x) >= edge_;
+  }
+
+ private:
+  double h_, edge_;
+};
+
+TEST(FormFactorCatalog, OccludedPairFallsBackToTheVisibleShare) {
+  // Unit squares 1 apart with a screen halfway covering x < 0.5: from a floor
+  // point x the ceiling is seen where y_x >= 1 - x_x, a rectangle, so the
+  // reference is a brute-force integral over the floor. The fallback's error
+  // is what radiosity/NOTES.md states for occluded pairs.
+  const Screen screen(0.5, 0.5);
+  RadiosityMesh mesh;
+  addPolygonPatch(mesh, floorRect(1, 1), 0, 0, MeshingLimits{});
+  addPolygonPatch(mesh, ceilingRect(1, 1, 1), 0, 1, MeshingLimits{});
+  FormFactorOptions options;
+  options.visibility = &screen;
+  Result<std::unique_ptr<FormFactorMethod>> method = makeFormFactorMethod(FormFactorKind::Analytic, mesh, options);
+  ASSERT_TRUE(method.ok());
+  FormFactorCounters counters;
+  const FormFactorMatrix f = computeFormFactorMatrix(*method.value(), mesh.size(), counters);
+  EXPECT_EQ(counters.pairsWeighted, 2u);  // once for each row
+  const double reference = test::bruteForceVisibleFormFactor(
+      floorRect(1, 1), DVec3(0, 0, 1),
+      [](const DVec3& x) {
+        const double x0 = std::max(0.0, 1.0 - x.x);
+        return std::vector<DVec3>{{x0, 0, 1}, {x0, 1, 1}, {1, 1, 1}, {1, 0, 1}};
+      },
+      1e-7);
+  const double error = std::abs(f(0, 1) - reference) / reference;
+  std::printf("  screened squares: reference %.6f, analytic %.6f, relative error %.2e\n", reference, f(0, 1), error);
+  // 3 x 3 Gauss points sample a share that steps across the screen's shadow.
+  EXPECT_LT(error, 0.07);
+  EXPECT_NEAR(f(1, 0), f(0, 1), 1e-7);
 }
 
 FormFactorMatrix cubeFormFactors(const RadiosityMesh& mesh) {
