@@ -110,7 +110,7 @@ class AnalyticFormFactors final : public FormFactorMethod {
       ++counters.pairsExact;
       return exact;
     }
-    const std::vector<QuadraturePoint> points = frontQuadrature(from, to, options_.quadratureOrder);
+    const std::vector<QuadraturePoint> points = frontQuadrature(from, to, std::max(1, options_.quadratureOrder));
     if (points.empty()) return 0.0;
     if (!probeOccluded(points, from, to, counters)) {
       ++counters.pairsExact;
