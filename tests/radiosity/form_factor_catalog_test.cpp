@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "brute_force_form_factor.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/mesher.h"
@@ -112,6 +114,24 @@ TEST(FormFactorCatalog, CommonEdgeOfStrips) {
   const auto [g01, g10] = analyticPair(floorRect(1, 0.01), wall(0, 1, 0.01));
   expectRelative(g01, along, "1 common edge, strips 0.01 wide");
   expectRelative(g10, along, "1 common edge, strips 0.01 wide, reverse");
+}
+
+TEST(FormFactorCatalog, AreaRatioOfAMillionAndARotatedFrame) {
+  // A 1 x 0.001 strip along the foot of a 1 x 1000 wall; then the unit cube
+  // corner pair turned about an oblique axis, off the axes and the origin.
+  const double exact = test::perpendicularRectangles(1, 0.001, 1000);
+  const auto [f01, f10] = analyticPair(floorRect(1, 0.001), wall(0, 1, 1000));
+  expectRelative(f01, exact, "strip at a tall wall");
+  expectRelative(f10, exact * 1e-6, "tall wall to strip");
+  const glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), 0.7, glm::normalize(DVec3(1, 2, 3))));
+  const auto moved = [&](std::vector<DVec3> p) {
+    for (DVec3& v : p) v = turn * v + DVec3(3.5, -2.25, 7.0);
+    return p;
+  };
+  const auto [g01, g10] = analyticPair(moved(floorRect(1, 0.3)), moved(wall(-0.2, 0.7, 2)));
+  const auto [h01, h10] = analyticPair(floorRect(1, 0.3), wall(-0.2, 0.7, 2));
+  expectRelative(g01, h01, "turned pair");
+  expectRelative(g10, h10, "turned pair reverse");
 }
 
 TEST(FormFactorCatalog, PerpendicularRectanglesSharingOnlyAVertex) {
