@@ -54,9 +54,10 @@ struct SettingNames<FormFactorKind> {
 
 template <>
 struct SettingNames<SolverKind> {
-  static constexpr std::array<SettingName<SolverKind>, 3> table{{{SolverKind::Jacobi, "jacobi"},
+  static constexpr std::array<SettingName<SolverKind>, 4> table{{{SolverKind::Jacobi, "jacobi"},
                                                                  {SolverKind::GaussSeidel, "gauss-seidel"},
-                                                                 {SolverKind::Southwell, "southwell"}}};
+                                                                 {SolverKind::Southwell, "southwell"},
+                                                                 {SolverKind::Hierarchical, "hierarchical"}}};
 };
 
 /// The value's name; empty for a value outside its table (a cast from a number).

@@ -15,8 +15,8 @@ enum class ToneMap { Clamp, Reinhard, Aces };
 enum class FresnelMode : unsigned char { Exact, Schlick };
 /// The form-factor methods of radiosity/form_factors.h.
 enum class FormFactorKind { Hemicube, Raycast, Analytic };
-/// The linear solvers of radiosity/solver.h.
-enum class SolverKind { Jacobi, GaussSeidel, Southwell };
+/// The linear solvers of radiosity/solver.h, and hierarchical radiosity (radiosity/hierarchical.h).
+enum class SolverKind { Jacobi, GaussSeidel, Southwell, Hierarchical };
 
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)

@@ -216,9 +216,18 @@ RefineReport splitElements(RadiosityMesh& mesh, std::span<const std::uint32_t> e
 void snapHangingVertices(const RadiosityMesh& mesh, std::vector<DVec3>& vertexValues) {
   if (mesh.midpoints.empty()) return;
   const auto edges = leafEdges(mesh);
+  // The halves of an edge some element has whole, and their halves in turn:
+  // without a 2:1 rule (hierarchical.h) a coarse edge carries several hanging
+  // vertices, each on a segment of it whose ends are already snapped.
+  std::unordered_set<std::uint64_t> alongWholeEdge;
   // Creation order is coarse to fine: a midpoint's ends are snapped before it.
-  for (const EdgeMidpoint& m : mesh.midpoints)
-    if (edges.contains(edgeKey(m.a, m.b))) vertexValues[m.midpoint] = 0.5 * (vertexValues[m.a] + vertexValues[m.b]);
+  for (const EdgeMidpoint& m : mesh.midpoints) {
+    const std::uint64_t key = edgeKey(m.a, m.b);
+    if (!edges.contains(key) && !alongWholeEdge.contains(key)) continue;
+    vertexValues[m.midpoint] = 0.5 * (vertexValues[m.a] + vertexValues[m.b]);
+    alongWholeEdge.insert(edgeKey(m.a, m.midpoint));
+    alongWholeEdge.insert(edgeKey(m.midpoint, m.b));
+  }
 }
 
 Result<RadiosityResult> solveRadiosityAdaptive(const Scene& scene, const RadiosityOptions& options,

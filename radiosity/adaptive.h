@@ -56,7 +56,8 @@ RefineReport refineMesh(RadiosityMesh& mesh, std::span<const double> contrast, d
 RefineReport splitElements(RadiosityMesh& mesh, std::span<const std::uint32_t> elements);
 
 /// Replaces the value at every hanging vertex (a midpoint of an edge that an
-/// element still has whole) by the mean of the edge's ends, coarse to fine.
+/// element still has whole, or of a part of such an edge) by the mean of the
+/// edge's ends, coarse to fine.
 void snapHangingVertices(const RadiosityMesh& mesh, std::vector<DVec3>& vertexValues);
 
 /// solveRadiosity with options.settings.adaptiveThreshold > 0: meshes the

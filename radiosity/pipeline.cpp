@@ -15,6 +15,7 @@
 #include "radiosity/embree_visibility.h"
 #include "radiosity/gpu_form_factors.h"
 #include "radiosity/gpu_solver.h"
+#include "radiosity/hierarchical.h"
 #include "radiosity/memory.h"
 #include "radiosity/open_area.h"
 #include "radiosity/solve_status.h"
@@ -78,6 +79,13 @@ Status checkOptions(const RadiosityOptions& options) {
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
     if (Status s = checkGpuSolve(options.settings.solver, options.gpu); !s) return s;
+  if (options.settings.solver == SolverKind::Hierarchical) {
+    if (options.keepMatrix)
+      return Error{"--solver hierarchical builds no form-factor matrix, which --matrix and the hybrid integrator "
+                   "need; use --solver jacobi, gauss-seidel or southwell for them"};
+    if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
+      return Error{"--solver hierarchical refines its own elements; set radiosity.adaptive_threshold to 0 with it"};
+  }
   return {};
 }
 
@@ -263,6 +271,103 @@ Result<Solution> solveOnDemand(const RadiosityOptions& options, std::unique_ptr<
   return solved;
 }
 
+void recordSolution(const RadiosityOptions& options, RadiosityResult& result);
+
+/// Hierarchical radiosity (radiosity/hierarchical.h): the mesher's elements
+/// without its limits are the roots, the limits bound how fine refinement
+/// goes, and no F is formed, so no memory check applies.
+Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const RadiosityOptions& options,
+                                              Diagnostics& diagnostics) {
+  RadiosityResult result;
+  Stats& stats = result.stats;
+  auto start = std::chrono::steady_clock::now();
+  RadiosityOptions rootOptions = options;
+  rootOptions.settings.maxElementArea = 0.0;
+  rootOptions.settings.maxElementEdge = 0.0;
+  const RadiosityMesh roots = options.mesh ? *options.mesh : meshForSolve(scene, rootOptions, diagnostics);
+  const RadiositySystem rootSystem = makeSystem(roots, scene);
+  stats.set("mesh.seconds", since(start));
+  stats.set("mesh.patches", std::int64_t(roots.patches.size()));
+  stats.set("hierarchical.root_elements", std::int64_t(roots.size()));
+  if (roots.size() == 0)
+    return Error{"the scene has no surfaces radiosity can mesh (quads, polygons or triangle meshes)"};
+
+  start = std::chrono::steady_clock::now();
+  Result<std::unique_ptr<EmbreeVisibility>> visibility = EmbreeVisibility::build(scene);
+  if (!visibility) return visibility.error();
+  stats.set("bvh.build_seconds", since(start));
+
+  const RadiositySettings& settings = options.settings;
+  StatusLine status("hierarchical", options.showProgress);
+  HierarchicalOptions h;
+  h.floor = {settings.maxElementArea, settings.maxElementEdge};
+  h.visibility = visibility.value().get();
+  h.seed = options.seed;
+  h.solve = reportingTo(options, status, false);
+  h.onStatus = [&status](const std::string& text) { status.update(text); };
+  start = std::chrono::steady_clock::now();
+  Result<HierarchicalSolution> solved = solveHierarchical(roots, rootSystem, h);
+  status.finish();
+  if (!solved) return solved.error();
+  HierarchicalSolution& s = solved.value();
+  stats.set("solver.seconds", since(start));
+  stats.set("solver.name", std::string(settingName(settings.solver)));
+  stats.set("solver.storage", std::string("hierarchical"));
+  stats.set("mesh.elements", std::int64_t(s.mesh.size()));
+  stats.set("mesh.vertices", std::int64_t(s.mesh.vertices.size()));
+  stats.set("hierarchical.epsilon", h.epsilon);
+  stats.set("hierarchical.links", std::int64_t(s.links));
+  stats.set("hierarchical.cluster_links", std::int64_t(s.clusterLinks));
+  stats.set("hierarchical.nodes", std::int64_t(s.nodes));
+  stats.set("hierarchical.passes", std::int64_t(s.passes));
+  stats.set("hierarchical.refine_seconds", s.refineSeconds);
+  stats.set("hierarchical.link_seconds", s.linkSeconds);
+  stats.set("hierarchical.iterate_seconds", s.solveSeconds);
+  stats.set("hierarchical.bytes", double(s.bytes));
+  stats.set("form_factors.rays", std::int64_t(s.rays));
+  if (options.restrictToOpenArea) {
+    // The leaves' B and H are means over their whole area, buried parts
+    // included (their rays are blocked); the open part alone receives, so it
+    // holds all of the reflected light: B_open = E + (B - E) / f, as the dense
+    // path's open-area system solves for.
+    const auto openStart = std::chrono::steady_clock::now();
+    const EmbreeVisibility& tracer = *visibility.value();
+    Progress progress("open area", s.mesh.size(), "elements", options.showProgress);
+    const std::vector<double> open = openFractions(s.mesh, tracer.embree(), tracer.margin(), options.seed,
+                                                   [&progress](std::size_t done) { progress.advance(done); });
+    progress.finish();
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      if (open[i] <= 0.0 || open[i] >= 1.0) continue;
+      DVec3& b = s.solution.radiosity[i];
+      b = s.system.emission[i] + (b - s.system.emission[i]) / open[i];
+      s.irradiance[i] /= open[i];
+      s.system.area[i] *= open[i];
+    }
+    for (std::size_t i = 0; i < open.size(); ++i)
+      if (open[i] <= 0.0) s.system.area[i] = 0.0;
+    stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
+    stats.set("mesh.open_area_seconds", since(openStart));
+  }
+  DVec3 emitted(0.0), absorbed(0.0), leaving(0.0), arriving(0.0);
+  for (std::size_t i = 0; i < s.mesh.size(); ++i) {
+    const double a = s.system.area[i];
+    emitted += a * s.system.emission[i];
+    absorbed += a * (DVec3(1.0) - s.system.reflectance[i]) * s.irradiance[i];
+    leaving += a * s.solution.radiosity[i];
+    arriving += a * s.irradiance[i];
+  }
+  const auto total = [](const DVec3& v) { return v.x + v.y + v.z; };
+  stats.set("energy.emitted", total(emitted));
+  stats.set("energy.absorbed", total(absorbed));
+  stats.set("energy.escaped", total(leaving - arriving));
+  result.mesh = std::move(s.mesh);
+  result.system = std::move(s.system);
+  result.solution = std::move(s.solution);
+  recordSolution(options, result);
+  stats.set("device", options.device);
+  return result;
+}
+
 /// The solver.* figures of the solution, with this machine's read bandwidth
 /// beside Jacobi's when asked.
 void recordSolution(const RadiosityOptions& options, RadiosityResult& result) {
@@ -291,6 +396,7 @@ void recordSolution(const RadiosityOptions& options, RadiosityResult& result) {
 
 Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOptions& options, Diagnostics& diagnostics) {
   if (Status s = checkOptions(options); !s) return s.error();
+  if (options.settings.solver == SolverKind::Hierarchical) return solveHierarchicalStep(scene, options, diagnostics);
   if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
     return solveRadiosityAdaptive(scene, options, diagnostics);
 

@@ -1,0 +1,377 @@
+#include "radiosity/hierarchical.h"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "radiosity/element_geometry.h"
+#include "radiosity/solver_common.h"
+
+namespace penumbra {
+namespace {
+
+struct Link {
+  std::uint32_t receiver;
+  std::uint32_t source;
+  float k;
+};
+
+double maxChannel(const DVec3& c) { return std::max(c.x, std::max(c.y, c.z)); }
+
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double uniform(std::uint64_t& state) {
+  state = mix(state);
+  return double(state >> 11) * 0x1.0p-53;
+}
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+class Solver {
+ public:
+  Solver(const RadiosityMesh& roots, const RadiositySystem& system, const HierarchicalOptions& options)
+      : roots_(roots), tree_(roots, system, options.floor), options_(options) {
+    double emitted = 0.0, area = 0.0;
+    for (std::size_t i = 0; i < system.size(); ++i) {
+      emitted += system.area[i] * maxChannel(system.emission[i]);
+      area += system.area[i];
+    }
+    threshold_ = options.epsilon * (area > 0.0 ? emitted / area : 0.0);
+    b_.assign(tree_.size(), DVec3(0.0));
+    for (std::uint32_t i = 0; i < roots.size(); ++i) b_[i] = tree_[i].emission;
+    pull(tree_.root());
+  }
+
+  Result<HierarchicalSolution> run();
+
+ private:
+  /// True when nothing of j lies in front of i's plane or nothing of i in front of j's.
+  bool facingAway(std::uint32_t i, std::uint32_t j) const {
+    return behind(i, j) || behind(j, i);
+  }
+  bool behind(std::uint32_t plane, std::uint32_t other) const {
+    const HierarchyNode& p = tree_[plane];
+    if (p.cluster()) return false;
+    const HierarchyNode& o = tree_[other];
+    const double slack = 1e-9 * (p.radius + o.radius);
+    for (int k = 0; k < 8; ++k) {
+      const DVec3 corner((k & 1) ? o.hi.x : o.lo.x, (k & 2) ? o.hi.y : o.lo.y, (k & 4) ? o.hi.z : o.lo.z);
+      if (glm::dot(p.normal, corner - p.centroid) > slack) return false;
+    }
+    return true;
+  }
+
+  /// An upper bound on the unoccluded form factor from i to j (the header says how).
+  double formFactorBound(std::uint32_t i, std::uint32_t j) const {
+    const HierarchyNode& a = tree_[i];
+    const HierarchyNode& s = tree_[j];
+    const DVec3 d = s.centroid - a.centroid;
+    const double r = glm::length(d);
+    const double gap = r - a.radius - s.radius;
+    if (gap <= 0.0 || r <= 0.0) return 1.0;
+    const DVec3 dir = d / r;
+    const double spread = std::min(1.0, (a.radius + s.radius) / r);
+    const double cosI = a.cluster() ? 1.0 : std::clamp(glm::dot(a.normal, dir) + spread, 0.0, 1.0);
+    const double g = std::min(s.area, tree_.projectedArea(j, -dir) + spread * s.area);
+    return std::min(1.0, g * cosI / (std::numbers::pi * gap * gap));
+  }
+
+  double oracle(std::uint32_t i, std::uint32_t j) const {
+    return maxChannel(tree_[i].reflectance) * maxChannel(b_[j]) * formFactorBound(i, j);
+  }
+
+  /// Links for the transfer i <- j, refined while the oracle asks and the nodes allow.
+  void refine(std::uint32_t i, std::uint32_t j) {
+    if (i == j) {
+      const HierarchyNode& n = tree_[i];
+      if (!n.cluster()) return;  // a planar element sees nothing of itself
+      const auto children = n.children;
+      for (std::uint32_t a = 0; a < 2; ++a)
+        for (std::uint32_t c = 0; c < 2; ++c) refine(children[a], children[c]);
+      return;
+    }
+    if (facingAway(i, j)) return;
+    if (oracle(i, j) > threshold_) {
+      const bool si = tree_.splittable(i), sj = tree_.splittable(j);
+      if (si || sj) {
+        const bool splitReceiver = si && (!sj || tree_[i].radius >= tree_[j].radius);
+        const std::uint32_t node = splitReceiver ? i : j;
+        if (tree_[node].leaf()) {
+          tree_.split(node);
+          const DVec3 inherited = b_[node];
+          b_.resize(tree_.size(), inherited);
+        }
+        const HierarchyNode& n = tree_[node];
+        const auto children = n.children;
+        const std::uint32_t count = n.childCount;
+        for (std::uint32_t c = 0; c < count; ++c) {
+          if (splitReceiver)
+            refine(children[c], j);
+          else
+            refine(i, children[c]);
+        }
+        return;
+      }
+    }
+    links_.push_back({i, j, -1.0f});
+  }
+
+  /// K of every link not yet computed, in parallel.
+  void computeLinks(std::size_t from);
+  float linkFactor(const Link& link, std::uint64_t& rays) const;
+
+  void pull(std::uint32_t i) {
+    const HierarchyNode& n = tree_[i];
+    if (n.leaf()) return;
+    DVec3 sum(0.0);
+    for (std::uint32_t c = 0; c < n.childCount; ++c) {
+      pull(n.children[c]);
+      sum += tree_[n.children[c]].area * b_[n.children[c]];
+    }
+    b_[i] = n.area > 0.0 ? sum / n.area : DVec3(0.0);
+  }
+
+  /// Pushes irradiance to the leaves, sets B there and pulls it up; returns
+  /// the node's new B. Adds the leaves' A |dB|^2 and A |B|^2.
+  DVec3 pushPull(std::uint32_t i, const DVec3& above, double& change, double& size) {
+    const HierarchyNode& n = tree_[i];
+    const DVec3 h = above + gathered_[i];
+    if (n.leaf()) {
+      const DVec3 b = n.emission + n.reflectance * h;
+      const DVec3 d = b - b_[i];
+      change += n.area * glm::dot(d, d);
+      size += n.area * glm::dot(b, b);
+      b_[i] = b;
+      total_[i] = h;
+      return b;
+    }
+    DVec3 sum(0.0);
+    for (std::uint32_t c = 0; c < n.childCount; ++c)
+      sum += tree_[n.children[c]].area * pushPull(n.children[c], h, change, size);
+    b_[i] = n.area > 0.0 ? sum / n.area : DVec3(0.0);
+    return b_[i];
+  }
+
+  void sortLinks() {
+    std::sort(links_.begin(), links_.end(), [](const Link& a, const Link& b) {
+      return a.receiver != b.receiver ? a.receiver < b.receiver : a.source < b.source;
+    });
+    offsets_.assign(tree_.size() + 1, 0);
+    for (const Link& l : links_) ++offsets_[l.receiver + 1];
+    for (std::size_t i = 0; i < tree_.size(); ++i) offsets_[i + 1] += offsets_[i];
+  }
+
+  void gather() {
+    gathered_.assign(tree_.size(), DVec3(0.0));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        DVec3 sum(0.0);
+        for (std::size_t l = offsets_[i]; l < offsets_[i + 1]; ++l) sum += double(links_[l].k) * b_[links_[l].source];
+        gathered_[i] = sum;
+      }
+    });
+  }
+
+  /// Jacobi iterations over the current links until the tolerance; false when
+  /// the iteration limit or a cancellation stopped it.
+  bool iterate(Solution& solution, int pass);
+
+  void status(const std::string& text) const {
+    if (options_.onStatus) options_.onStatus(text);
+  }
+
+  const RadiosityMesh& roots_;
+  Hierarchy tree_;
+  const HierarchicalOptions& options_;
+  double threshold_ = 0.0;
+  std::vector<DVec3> b_, gathered_, total_;
+  std::vector<Link> links_;
+  std::vector<std::size_t> offsets_;
+  std::atomic<std::uint64_t> rays_{0};
+  int iteration_ = 0;
+  detail::SolveClock clock_;
+};
+
+float Solver::linkFactor(const Link& link, std::uint64_t& rays) const {
+  const std::uint32_t i = link.receiver, j = link.source;
+  const HierarchyNode& a = tree_[i];
+  const HierarchyNode& s = tree_[j];
+  double k = 0.0;
+  if (!a.cluster() && !s.cluster()) {
+    const std::vector<DVec3> receiver = tree_.polygon(i);
+    const std::vector<DVec3> source = tree_.polygon(j);
+    const double r = glm::length(s.centroid - a.centroid);
+    // The kernel varies fastest where the pair is close: more points there.
+    const int order = r < 2.0 * (a.radius + s.radius) ? 5 : 2;
+    for (const QuadraturePoint& q : polygonQuadrature(receiver, order))
+      k += q.weight * pointToPolygonFormFactor(q.p, a.normal, source, s.normal);
+  } else {
+    const DVec3 d = s.centroid - a.centroid;
+    const double r2 = glm::dot(d, d);
+    if (r2 <= 0.0) return 0.0f;
+    const DVec3 dir = d / std::sqrt(r2);
+    const double g = tree_.projectedArea(j, -dir);
+    const double c = a.cluster() ? (a.area > 0.0 ? tree_.projectedArea(i, dir) / a.area : 0.0)
+                                 : std::max(0.0, glm::dot(a.normal, dir));
+    k = g * c / (std::numbers::pi * r2 + g);
+  }
+  // No transfer at all even unoccluded: marked for dropping.
+  if (k <= 0.0) return -1.0f;
+  const int n = options_.visibility ? options_.visibilityRays : 0;
+  if (n > 0) {
+    std::uint64_t state = mix(options_.seed ^ (std::uint64_t(i) << 32 | j));
+    int seen = 0;
+    const int side = std::max(1, int(std::lround(std::sqrt(double(n)))));
+    for (int ray = 0; ray < n; ++ray) {
+      // Strata on the receiver, in reversed order on the source, jittered.
+      const int sr = ray % (side * side), ss = side * side - 1 - sr;
+      const double u0 = (sr % side + uniform(state)) / side, v0 = (sr / side + uniform(state)) / side;
+      const double u1 = (ss % side + uniform(state)) / side, v1 = (ss / side + uniform(state)) / side;
+      DVec3 na, ns;
+      const DVec3 pa = tree_.samplePoint(i, u0, v0, uniform(state), na);
+      const DVec3 ps = tree_.samplePoint(j, u1, v1, uniform(state), ns);
+      // Lift each end to the side that faces the other, as the ray's margin expects.
+      const DVec3 towards = ps - pa;
+      const DVec3 fa = glm::dot(na, towards) >= 0.0 ? na : -na;
+      const DVec3 fs = glm::dot(ns, towards) <= 0.0 ? ns : -ns;
+      if (options_.visibility->visible(pa, fa, ps, fs)) ++seen;
+    }
+    rays += std::uint64_t(n);
+    k *= double(seen) / n;
+  }
+  return float(k);
+}
+
+void Solver::computeLinks(std::size_t from) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(from, links_.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::uint64_t rays = 0;
+    for (std::size_t l = r.begin(); l != r.end(); ++l) links_[l].k = linkFactor(links_[l], rays);
+    rays_ += rays;
+  });
+  // Links that carry nothing unoccluded would cost a gather each for ever:
+  // dropped. Those whose rays were all blocked stay: dropping them would bias
+  // the solution low, since re-refinement could then no longer find the
+  // parts of them that are visible.
+  links_.erase(std::remove_if(links_.begin() + std::ptrdiff_t(from), links_.end(),
+                              [](const Link& l) { return l.k < 0.0f; }),
+               links_.end());
+}
+
+bool Solver::iterate(Solution& solution, int pass) {
+  const SolveOptions& o = options_.solve;
+  for (int it = 0;; ++it) {
+    gather();
+    double change = 0.0, size = 0.0;
+    pushPull(tree_.root(), DVec3(0.0), change, size);
+    ++iteration_;
+    solution.residual = size > 0.0 ? std::sqrt(change / size) : 0.0;
+    solution.iterations = iteration_;
+    detail::record(solution, o,
+                   {iteration_, solution.residual, std::numeric_limits<double>::quiet_NaN(), clock_.seconds()});
+    status(fmt::format("pass {}, {} links, iteration {}, residual {:.2e} -> {:.0e}", pass, links_.size(), iteration_,
+                       solution.residual, o.tolerance));
+    if (solution.residual < o.tolerance) return true;
+    if (detail::stopRequested(o, solution)) return false;
+    if (it + 1 >= o.maxIterations) return false;
+  }
+}
+
+Result<HierarchicalSolution> Solver::run() {
+  HierarchicalSolution out;
+  Solution& solution = out.solution;
+  std::size_t largest = 0;
+  bool solved = false;
+  if (tree_.root() != kNoNode && threshold_ > 0.0) {
+    for (int pass = 1; pass <= std::max(1, options_.passes); ++pass) {
+      auto start = std::chrono::steady_clock::now();
+      status(fmt::format("pass {}: refining, {} links", pass, links_.size()));
+      std::size_t firstNew = 0;
+      if (pass == 1) {
+        refine(tree_.root(), tree_.root());
+      } else {
+        // Re-refinement with the new B: links the oracle now rejects are replaced by finer ones.
+        std::vector<Link> kept;
+        kept.reserve(links_.size());
+        std::vector<Link> old;
+        old.swap(links_);
+        for (const Link& l : old) {
+          const bool refinable = tree_.splittable(l.receiver) || tree_.splittable(l.source);
+          if (refinable && oracle(l.receiver, l.source) > threshold_)
+            refine(l.receiver, l.source);
+          else
+            kept.push_back(l);
+        }
+        const bool changed = kept.size() != old.size();
+        firstNew = kept.size();
+        kept.insert(kept.end(), links_.begin(), links_.end());
+        links_.swap(kept);
+        if (!changed) break;
+      }
+      out.refineSeconds += since(start);
+      start = std::chrono::steady_clock::now();
+      status(fmt::format("pass {}: {} links, form factors", pass, links_.size()));
+      computeLinks(firstNew);
+      out.linkSeconds += since(start);
+      sortLinks();
+      largest = std::max(largest, tree_.bytes() + links_.capacity() * sizeof(Link) +
+                                      offsets_.capacity() * sizeof(std::size_t) + 3 * b_.size() * sizeof(DVec3));
+      b_.resize(tree_.size(), DVec3(0.0));
+      total_.assign(tree_.size(), DVec3(0.0));
+      start = std::chrono::steady_clock::now();
+      solved = iterate(solution, pass);
+      out.solveSeconds += since(start);
+      out.passes = pass;
+      if (!solved) break;
+    }
+  } else {
+    // Nothing emits: B = 0 is the solution.
+    total_.assign(tree_.size(), DVec3(0.0));
+    b_.assign(tree_.size(), DVec3(0.0));
+    solution.residual = 0.0;
+    detail::record(solution, options_.solve, {0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0});
+  }
+  detail::finish(solution, options_.solve, "hierarchical radiosity");
+
+  std::vector<std::uint32_t> leafNode;
+  out.mesh = tree_.leafMesh(roots_, leafNode);
+  out.system.area.reserve(leafNode.size());
+  for (const std::uint32_t i : leafNode) {
+    const HierarchyNode& n = tree_[i];
+    out.system.area.push_back(n.area);
+    out.system.reflectance.push_back(n.reflectance);
+    out.system.emission.push_back(n.emission);
+    solution.radiosity.push_back(b_[i]);
+    out.irradiance.push_back(total_[i]);
+  }
+  out.links = links_.size();
+  out.nodes = tree_.size();
+  for (const Link& l : links_) out.clusterLinks += tree_[l.receiver].cluster() || tree_[l.source].cluster();
+  out.rays = rays_.load();
+  out.bytes = largest;
+  return out;
+}
+
+}  // namespace
+
+Result<HierarchicalSolution> solveHierarchical(const RadiosityMesh& roots, const RadiositySystem& system,
+                                               const HierarchicalOptions& options) {
+  if (roots.size() != system.size()) return Error{"hierarchical radiosity: the system does not match the mesh"};
+  Solver solver(roots, system, options);
+  return solver.run();
+}
+
+}  // namespace penumbra

@@ -1,0 +1,82 @@
+#pragma once
+// Hierarchical radiosity (Hanrahan, Salzman and Aupperle 1991) with
+// clustering (Smits, Arvo and Greenberg 1994; Sillion 1995): B = E + rho F B
+// (system.h) solved without F. Transport is a set of links between nodes of
+// the hierarchy (hierarchy.h): a link (i <- j) carries K_ij B_j of
+// irradiance to node i, K_ij standing for the area-averaged form factor from
+// i to j. Memory is O(nodes + links).
+//
+// Refinement (BF): starting from the root cluster's link to itself (a
+// cluster's self-link always opens into its children's pairs), a link is
+// split while
+//     max(rho_i) * max(B_j) * Fbound_ij  >  epsilon * Bref
+// and one of its ends can be split; the end with the larger bounding sphere
+// is. Bref is the emitted power spread over the whole area (sum A E / sum A),
+// so epsilon is relative and unitless. Fbound is an upper bound on the
+// unoccluded form factor: min(1, G_j cos_i / (pi d^2)), with d the gap
+// between the two bounding spheres, cos_i bounded over the spheres' spread,
+// and G_j the source's projected area (A_j cos_j for an element, the
+// cluster's per-axis projected areas for a cluster: orientation-aware,
+// as in Sillion). Pairs that face away from each other get no link.
+//
+// A link's K: between two elements, the exact point-to-polygon factor
+// (element_geometry.h) averaged over Gauss points of the receiver; with a
+// cluster at either end, G_j c_i / (pi r^2 + G_j) between the centroids
+// (c_i: the receiver element's cosine, or a receiver cluster's projected area
+// over its area). Both are multiplied by the fraction of `visibilityRays`
+// rays between random points of the two ends that nothing blocks.
+//
+// Solve: Jacobi over the links (gather K B at every node), then push-pull
+// (irradiance pushed down to the leaves, B = E + rho H there, area-weighted
+// means pulled up), until the relative residual, area-weighted over the
+// leaves, ||B' - B||_A / ||B'||_A, falls below the tolerance; then the links
+// are re-refined with the new B and the solve goes on, until a refinement
+// pass changes no link or `passes` passes are done. Report rows number the
+// iterations of all passes in order.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "engine/status.h"
+#include "radiosity/form_factors.h"
+#include "radiosity/hierarchy.h"
+#include "radiosity/mesher.h"
+#include "radiosity/solver.h"
+#include "radiosity/system.h"
+
+namespace penumbra {
+
+struct HierarchicalOptions {
+  double epsilon = 0.005;   // the BF oracle's tolerance, relative to Bref
+  int passes = 6;           // refine-and-solve passes at most
+  int visibilityRays = 16;  // per link; 0 or no visibility: unoccluded
+  ElementFloor floor;
+  const Visibility* visibility = nullptr;
+  std::uint64_t seed = 1;
+  SolveOptions solve;
+  /// Told what refinement is doing ("pass 2: refining, 15234 links"), from the calling thread.
+  std::function<void(const std::string&)> onStatus;
+};
+
+struct HierarchicalSolution {
+  RadiosityMesh mesh;      // the leaves (Hierarchy::leafMesh)
+  RadiositySystem system;  // of the leaves
+  Solution solution;       // B per leaf
+  std::vector<DVec3> irradiance;  // H per leaf: everything its links and its ancestors' gather
+  std::size_t links = 0;
+  std::size_t nodes = 0;
+  std::size_t clusterLinks = 0;  // links with a cluster at either end
+  int passes = 0;
+  std::uint64_t rays = 0;
+  double refineSeconds = 0.0;  // choosing links
+  double linkSeconds = 0.0;    // their K and visibility
+  double solveSeconds = 0.0;
+  std::size_t bytes = 0;       // the hierarchy and the links at their largest
+};
+
+/// Solves over `roots` (the mesher's elements: each becomes a quadtree root)
+/// with rho and E from `system`.
+Result<HierarchicalSolution> solveHierarchical(const RadiosityMesh& roots, const RadiositySystem& system,
+                                               const HierarchicalOptions& options);
+
+}  // namespace penumbra

@@ -1,0 +1,194 @@
+// Hierarchical radiosity against closed forms (the furnace, Howell's catalog)
+// and against the dense solve of the same scene; energy balance; link counts.
+#include "radiosity/hierarchical.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "radiosity/form_factors.h"
+#include "tests/radiosity/test_meshes.h"
+#include "tests/radiosity/view_factors.h"
+
+namespace penumbra {
+namespace {
+
+HierarchicalOptions options(double floorEdge, double epsilon = 0.005) {
+  HierarchicalOptions o;
+  o.floor.edge = floorEdge;
+  o.epsilon = epsilon;
+  o.solve.tolerance = 1e-7;
+  o.solve.maxIterations = 5000;
+  return o;
+}
+
+/// Area-weighted mean B of each patch.
+std::vector<DVec3> patchMeans(const RadiosityMesh& mesh, std::span<const DVec3> b) {
+  std::vector<DVec3> mean(mesh.patches.size(), DVec3(0.0));
+  std::vector<double> area(mesh.patches.size(), 0.0);
+  for (std::size_t e = 0; e < mesh.size(); ++e) {
+    mean[mesh.elements[e].patch] += mesh.elements[e].area * b[e];
+    area[mesh.elements[e].patch] += mesh.elements[e].area;
+  }
+  for (std::size_t p = 0; p < mean.size(); ++p) mean[p] /= area[p];
+  return mean;
+}
+
+/// The closed unit cube, one face emitting 1, every face reflecting rho.
+RadiositySystem cubeWithLight(const RadiosityMesh& mesh, double rho) {
+  RadiositySystem s = test::uniformSystem(mesh, rho, 0.0);
+  for (std::size_t e = 0; e < mesh.size(); ++e)
+    if (mesh.elements[e].patch == 0) s.emission[e] = DVec3(1.0);
+  return s;
+}
+
+TEST(Hierarchical, FurnaceReachesEOverOneMinusRho) {
+  for (const double rho : {0.5, 0.99}) {
+    const RadiosityMesh roots = test::closedCube(1);
+    const RadiositySystem system = test::uniformSystem(roots, rho, 1.0);
+    const Result<HierarchicalSolution> h = solveHierarchical(roots, system, options(1.0 / 8));
+    ASSERT_TRUE(h.ok());
+    ASSERT_TRUE(h->solution.converged);
+    const double expected = 1.0 / (1.0 - rho);
+    // A row-sum deficit d of the links gives B off by about rho d / (1 - rho):
+    // 1 % at rho = 0.99 is d ~ 1e-4.
+    for (std::size_t e = 0; e < h->mesh.size(); ++e)
+      ASSERT_NEAR(h->solution.radiosity[e].x, expected, 0.01 * expected) << "rho " << rho << " element " << e;
+  }
+}
+
+TEST(Hierarchical, AgreesWithDensePerFaceAndPerElement) {
+  const double rho = 0.7;
+  // Dense: the 8 x 8 grid per face, exact point-to-polygon factors, Jacobi.
+  const RadiosityMesh dense = test::closedCube(8);
+  const RadiositySystem denseSystem = cubeWithLight(dense, rho);
+  FormFactorOptions ffo;
+  ffo.quadratureOrder = 4;
+  const auto method = makeAnalyticFormFactors(dense, ffo);
+  FormFactorCounters counters;
+  const FormFactorMatrix f = computeFormFactorMatrix(*method, dense.size(), counters);
+  SolveOptions so;
+  so.tolerance = 1e-9;
+  const Result<Solution> d = solveJacobi(denseSystem, f, so);
+  ASSERT_TRUE(d.ok());
+
+  const RadiosityMesh roots = test::closedCube(1);
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, cubeWithLight(roots, rho), options(1.0 / 8 + 1e-9));
+  ASSERT_TRUE(h.ok());
+  const std::vector<DVec3> hm = patchMeans(h->mesh, h->solution.radiosity);
+  const std::vector<DVec3> dm = patchMeans(dense, d->radiosity);
+  for (std::size_t p = 0; p < 6; ++p) EXPECT_NEAR(hm[p].x, dm[p].x, 0.01 * dm[p].x) << "face " << p;
+  // Where refinement went to the floor, leaves are the dense grid's elements.
+  int matched = 0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    if (h->mesh.elements[e].area > 1.0 / 64 + 1e-9) continue;
+    for (std::size_t j = 0; j < dense.size(); ++j) {
+      if (glm::length(dense.elements[j].centroid - h->mesh.elements[e].centroid) > 1e-9) continue;
+      EXPECT_NEAR(h->solution.radiosity[e].x, d->radiosity[j].x, 0.02 * d->radiosity[j].x) << "element " << e;
+      ++matched;
+    }
+  }
+  EXPECT_GT(matched, 0);
+}
+
+TEST(Hierarchical, ClosedBoxAbsorbsWhatItEmits) {
+  const RadiosityMesh roots = test::closedCube(1);
+  const RadiositySystem system = cubeWithLight(roots, 0.8);
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, options(1.0 / 16));
+  ASSERT_TRUE(h.ok());
+  double emitted = 0.0, absorbed = 0.0, leaving = 0.0, arriving = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    const double a = h->system.area[e];
+    emitted += a * h->system.emission[e].x;
+    absorbed += a * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+    leaving += a * h->solution.radiosity[e].x;
+    arriving += a * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+  EXPECT_NEAR(arriving, leaving, 0.002 * leaving);  // a closed box lets nothing escape
+}
+
+/// A k x k grid of separate tiles on the floor of an open scene under one emitter.
+RadiosityMesh tiles(int k) {
+  RadiosityMesh mesh;
+  const double pitch = 1.0 / k, size = 0.8 * pitch;
+  std::uint32_t object = 0;
+  addPolygonPatch(mesh, {{0, 0, 2}, {0, 1, 2}, {1, 1, 2}, {1, 0, 2}}, 1, object++, {});  // the emitter, facing down
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double x = i * pitch, y = j * pitch;
+      addPolygonPatch(mesh, {{x, y, 0}, {x + size, y, 0}, {x + size, y + size, 0}, {x, y + size, 0}}, 0, object++, {});
+    }
+  // Walls facing in, so tiles exchange light through them.
+  addPolygonPatch(mesh, {{0, 0, 0}, {0, 0, 2}, {1, 0, 2}, {1, 0, 0}}, 0, object++, {});
+  addPolygonPatch(mesh, {{0, 1, 0}, {1, 1, 0}, {1, 1, 2}, {0, 1, 2}}, 0, object++, {});
+  return mesh;
+}
+
+TEST(Hierarchical, LinksGrowSubQuadratically) {
+  std::size_t links[2];
+  std::size_t elements[2];
+  const int sizes[2] = {8, 32};
+  for (int s = 0; s < 2; ++s) {
+    const RadiosityMesh roots = tiles(sizes[s]);
+    RadiositySystem system = test::uniformSystem(roots, 0.7, 0.0);
+    for (std::size_t e = 0; e < roots.size(); ++e)
+      if (roots.elements[e].patch == 0) system.emission[e] = DVec3(1.0);
+    HierarchicalOptions o = options(0.0, 0.01);
+    o.floor.maxDepth = 0;  // the tiles stay whole: only clustering keeps links below n^2
+    const Result<HierarchicalSolution> h = solveHierarchical(roots, system, o);
+    ASSERT_TRUE(h.ok());
+    links[s] = h->links;
+    elements[s] = h->mesh.size();
+  }
+  const double n = double(elements[1]) / double(elements[0]);
+  const double grew = double(links[1]) / double(links[0]);
+  // 16 times the elements: quadratic growth would be 256 times the links.
+  EXPECT_LT(grew, std::pow(n, 1.5)) << links[0] << " -> " << links[1] << " links";
+  EXPECT_GT(grew, 1.0);
+}
+
+/// A 1 x 1 emitter and a 1e-3 x 1e-3 receiver facing it at height 1 over its
+/// centre: area ratio 1e6. B of the receiver is rho F E, F the point-to-square factor.
+TEST(Hierarchical, TinyPatchFacingAHugeOne) {
+  RadiosityMesh mesh;
+  const double t = 0.5e-3;
+  addPolygonPatch(mesh, {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}}, 0, 0, {});
+  addPolygonPatch(mesh, {{-t, -t, 1}, {-t, t, 1}, {t, t, 1}, {t, -t, 1}}, 0, 1, {});
+  RadiositySystem system = test::uniformSystem(mesh, 0.5, 0.0);
+  system.emission[0] = DVec3(1.0);
+  const Result<HierarchicalSolution> h = solveHierarchical(mesh, system, options(0.0, 1e-4));
+  ASSERT_TRUE(h.ok());
+  const double f = 4.0 * test::pointToCornerRectangle(0.5, 0.5, 1.0);
+  const std::vector<DVec3> m = patchMeans(h->mesh, h->solution.radiosity);
+  EXPECT_NEAR(m[1].x, 0.5 * f, 1e-4 * 0.5 * f);
+  // What the tiny one sends back is A_tiny F / A_big of it: below 1e-6 relative.
+  EXPECT_NEAR(m[0].x, 1.0, 1e-6);
+}
+
+/// Two unit squares facing each other 0.01 apart: Howell's C-11 gives F = 0.9801.
+TEST(Hierarchical, NearlyTouchingParallelSquares) {
+  RadiosityMesh mesh;
+  const double c = 0.01;
+  addPolygonPatch(mesh, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, 0, 0, {});
+  addPolygonPatch(mesh, {{0, 0, c}, {0, 1, c}, {1, 1, c}, {1, 0, c}}, 0, 1, {});
+  RadiositySystem system = test::uniformSystem(mesh, 0.0, 0.0);
+  system.emission[0] = DVec3(1.0);
+  system.reflectance[1] = DVec3(0.5);
+  const Result<HierarchicalSolution> h = solveHierarchical(mesh, system, options(1.0 / 64, 1e-4));
+  ASSERT_TRUE(h.ok());
+  const double f = test::parallelRectangles(1.0, 1.0, c);
+  const std::vector<DVec3> m = patchMeans(h->mesh, h->solution.radiosity);
+  EXPECT_NEAR(m[1].x, 0.5 * f, 0.005 * 0.5 * f);
+}
+
+TEST(Hierarchical, NoEmissionGivesZero) {
+  const RadiosityMesh roots = test::closedCube(1);
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, test::uniformSystem(roots, 0.5, 0.0), options(0.25));
+  ASSERT_TRUE(h.ok());
+  EXPECT_TRUE(h->solution.converged);
+  for (const DVec3& b : h->solution.radiosity) EXPECT_EQ(b.x, 0.0);
+}
+
+}  // namespace
+}  // namespace penumbra
