@@ -180,10 +180,45 @@ class Solver {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         DVec3 sum(0.0);
-        for (std::size_t l = offsets_[i]; l < offsets_[i + 1]; ++l) sum += double(links_[l].k) * b_[links_[l].source];
+        for (std::size_t l = offsets_[i]; l < offsets_[i + 1]; ++l) sum += double(links_[l].k) * sent(links_[l].source);
         gathered_[i] = sum;
       }
     });
+  }
+
+  /// What node j sends per area of its open part: its rays from buried points
+  /// are blocked already, so the whole-area mean B would count burial twice.
+  DVec3 sent(std::uint32_t j) const {
+    const double f = open_[j];
+    if (f >= 1.0) return b_[j];
+    const DVec3& e = tree_[j].emission;
+    return f > 0.0 ? e + (b_[j] - e) / f : e;
+  }
+
+  /// The open fractions of the element nodes made since the last call.
+  void computeOpenFractions() {
+    const std::size_t from = open_.size();
+    open_.resize(tree_.size(), 1.0);
+    if (!options_.openFractions || from == tree_.size()) return;
+    RadiosityMesh mesh;
+    mesh.vertices.assign(tree_.vertices().begin(), tree_.vertices().end());
+    std::vector<std::uint32_t> nodes;
+    for (std::uint32_t i = std::uint32_t(from); i < tree_.size(); ++i) {
+      const HierarchyNode& n = tree_[i];
+      if (n.cluster()) continue;
+      Element e;
+      e.vertices = n.vertices;
+      e.vertexCount = n.vertexCount;
+      e.patch = n.patch;
+      e.material = n.material;
+      e.area = n.area;
+      e.centroid = n.centroid;
+      e.normal = n.normal;
+      mesh.elements.push_back(e);
+      nodes.push_back(i);
+    }
+    const std::vector<double> f = options_.openFractions(mesh);
+    for (std::size_t k = 0; k < nodes.size(); ++k) open_[nodes[k]] = f[k];
   }
 
   /// Jacobi iterations over the current links until the tolerance; false when
@@ -199,6 +234,7 @@ class Solver {
   const HierarchicalOptions& options_;
   double threshold_ = 0.0;
   std::vector<DVec3> b_, gathered_, total_;
+  std::vector<double> open_;  // per node: the open fraction of an element, 1 for clusters
   std::vector<Link> links_;
   std::vector<std::size_t> offsets_;
   std::atomic<std::uint64_t> rays_{0};
@@ -229,8 +265,11 @@ float Solver::linkFactor(const Link& link, std::uint64_t& rays) const {
                                  : std::max(0.0, glm::dot(a.normal, dir));
     k = g * c / (std::numbers::pi * r2 + g);
   }
-  // No transfer at all even unoccluded: marked for dropping.
-  if (k <= 0.0) return -1.0f;
+  // Two elements with no unoccluded transfer between them: marked for
+  // dropping. A cluster's K is a centroid estimate (zero when its centroid
+  // direction misses its projected areas) while its members may exchange
+  // light, so its links stay for re-refinement to split.
+  if (k <= 0.0) return a.cluster() || s.cluster() ? 0.0f : -1.0f;
   const int n = options_.visibility ? options_.visibilityRays : 0;
   if (n > 0) {
     std::uint64_t state = mix(options_.seed ^ (std::uint64_t(i) << 32 | j));
@@ -323,6 +362,8 @@ Result<HierarchicalSolution> Solver::run() {
       }
       out.refineSeconds += since(start);
       start = std::chrono::steady_clock::now();
+      status(fmt::format("pass {}: {} links, open area", pass, links_.size()));
+      computeOpenFractions();
       status(fmt::format("pass {}: {} links, form factors", pass, links_.size()));
       computeLinks(firstNew);
       out.linkSeconds += since(start);
@@ -341,6 +382,7 @@ Result<HierarchicalSolution> Solver::run() {
     // Nothing emits: B = 0 is the solution.
     total_.assign(tree_.size(), DVec3(0.0));
     b_.assign(tree_.size(), DVec3(0.0));
+    open_.assign(tree_.size(), 1.0);
     solution.residual = 0.0;
     detail::record(solution, options_.solve, {0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0});
   }
@@ -351,11 +393,15 @@ Result<HierarchicalSolution> Solver::run() {
   out.system.area.reserve(leafNode.size());
   for (const std::uint32_t i : leafNode) {
     const HierarchyNode& n = tree_[i];
-    out.system.area.push_back(n.area);
+    // The open part alone receives, so it holds all of the reflected light.
+    const double f = open_[i];
+    const double kept = f > 0.0 ? 1.0 / f : 0.0;
+    out.system.area.push_back(n.area * f);
     out.system.reflectance.push_back(n.reflectance);
     out.system.emission.push_back(n.emission);
-    solution.radiosity.push_back(b_[i]);
-    out.irradiance.push_back(total_[i]);
+    solution.radiosity.push_back(f > 0.0 ? sent(i) : b_[i]);
+    out.irradiance.push_back(total_[i] * kept);
+    if (options_.openFractions) out.openFraction.push_back(f);
   }
   out.links = links_.size();
   out.nodes = tree_.size();

@@ -54,6 +54,12 @@ struct HierarchicalOptions {
   const Visibility* visibility = nullptr;
   std::uint64_t seed = 1;
   SolveOptions solve;
+  /// The open fraction of each element of a mesh (radiosity/open_area.h);
+  /// unset: every element is wholly open. With it, an element's unknown is
+  /// its open part's radiosity, as on the dense path: it sends
+  /// E + (B - E) / f from its open part, since its rays from buried points are
+  /// blocked already, and the leaves' B and areas are given for the open part.
+  std::function<std::vector<double>(const RadiosityMesh&)> openFractions;
   /// Told what refinement is doing ("pass 2: refining, 15234 links"), from the calling thread.
   std::function<void(const std::string&)> onStatus;
 };
@@ -63,6 +69,7 @@ struct HierarchicalSolution {
   RadiositySystem system;  // of the leaves
   Solution solution;       // B per leaf
   std::vector<DVec3> irradiance;  // H per leaf: everything its links and its ancestors' gather
+  std::vector<double> openFraction;  // per leaf; empty without HierarchicalOptions::openFractions
   std::size_t links = 0;
   std::size_t nodes = 0;
   std::size_t clusterLinks = 0;  // links with a cluster at either end

@@ -68,6 +68,7 @@ class Hierarchy {
   const HierarchyNode& operator[](std::uint32_t i) const { return nodes_[i]; }
   std::size_t size() const { return nodes_.size(); }
   std::span<const HierarchyNode> nodes() const { return nodes_; }
+  std::span<const DVec3> vertices() const { return vertices_; }
 
   /// Whether `i` has or can be given children.
   bool splittable(std::uint32_t i) const;

@@ -305,6 +305,12 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   h.seed = options.seed;
   h.solve = reportingTo(options, status, false);
   h.onStatus = [&status](const std::string& text) { status.update(text); };
+  if (options.restrictToOpenArea) {
+    const EmbreeVisibility& tracer = *visibility.value();
+    h.openFractions = [&tracer, seed = options.seed](const RadiosityMesh& mesh) {
+      return openFractions(mesh, tracer.embree(), tracer.margin(), seed);
+    };
+  }
   start = std::chrono::steady_clock::now();
   Result<HierarchicalSolution> solved = solveHierarchical(roots, rootSystem, h);
   status.finish();
@@ -325,29 +331,9 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   stats.set("hierarchical.iterate_seconds", s.solveSeconds);
   stats.set("hierarchical.bytes", double(s.bytes));
   stats.set("form_factors.rays", std::int64_t(s.rays));
-  if (options.restrictToOpenArea) {
-    // The leaves' B and H are means over their whole area, buried parts
-    // included (their rays are blocked); the open part alone receives, so it
-    // holds all of the reflected light: B_open = E + (B - E) / f, as the dense
-    // path's open-area system solves for.
-    const auto openStart = std::chrono::steady_clock::now();
-    const EmbreeVisibility& tracer = *visibility.value();
-    Progress progress("open area", s.mesh.size(), "elements", options.showProgress);
-    const std::vector<double> open = openFractions(s.mesh, tracer.embree(), tracer.margin(), options.seed,
-                                                   [&progress](std::size_t done) { progress.advance(done); });
-    progress.finish();
-    for (std::size_t i = 0; i < open.size(); ++i) {
-      if (open[i] <= 0.0 || open[i] >= 1.0) continue;
-      DVec3& b = s.solution.radiosity[i];
-      b = s.system.emission[i] + (b - s.system.emission[i]) / open[i];
-      s.irradiance[i] /= open[i];
-      s.system.area[i] *= open[i];
-    }
-    for (std::size_t i = 0; i < open.size(); ++i)
-      if (open[i] <= 0.0) s.system.area[i] = 0.0;
-    stats.set("mesh.buried_elements", std::int64_t(std::count(open.begin(), open.end(), 0.0)));
-    stats.set("mesh.open_area_seconds", since(openStart));
-  }
+  if (!s.openFraction.empty())
+    stats.set("mesh.buried_elements",
+              std::int64_t(std::count(s.openFraction.begin(), s.openFraction.end(), 0.0)));
   DVec3 emitted(0.0), absorbed(0.0), leaving(0.0), arriving(0.0);
   for (std::size_t i = 0; i < s.mesh.size(); ++i) {
     const double a = s.system.area[i];
