@@ -192,3 +192,34 @@ TEST(Hierarchical, NoEmissionGivesZero) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// A closed 10 x 6 x 3 room lit by a 0.5 m lamp under its ceiling: its
+/// clusters pair the floor with the ceiling, whose projected area seen from
+/// the walls' centroids is zero although their members exchange light.
+TEST(Hierarchical, ElongatedRoomWithSmallLampAbsorbsWhatItEmits) {
+  RadiosityMesh mesh;
+  const std::vector<std::vector<DVec3>> faces{
+      {{0, 0, 0}, {0, 0, 6}, {10, 0, 6}, {10, 0, 0}}, {{0, 3, 0}, {10, 3, 0}, {10, 3, 6}, {0, 3, 6}},
+      {{0, 0, 0}, {10, 0, 0}, {10, 3, 0}, {0, 3, 0}}, {{0, 0, 6}, {0, 3, 6}, {10, 3, 6}, {10, 0, 6}},
+      {{0, 0, 0}, {0, 3, 0}, {0, 3, 6}, {0, 0, 6}},   {{10, 0, 0}, {10, 0, 6}, {10, 3, 6}, {10, 3, 0}},
+      {{4.75, 2.5, 2.75}, {5.25, 2.5, 2.75}, {5.25, 2.5, 3.25}, {4.75, 2.5, 3.25}}};
+  for (std::size_t f = 0; f < faces.size(); ++f) addPolygonPatch(mesh, faces[f], 0, std::uint32_t(f), {});
+  RadiositySystem system = test::uniformSystem(mesh, 0.5, 0.0);
+  system.emission[6] = DVec3(100.0);
+  system.reflectance[6] = DVec3(0.0);
+  const Result<HierarchicalSolution> h = solveHierarchical(mesh, system, options(1.0, 0.02));
+  ASSERT_TRUE(h.ok());
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  // The lamp's back faces the ceiling 0.5 m above it; nothing leaves the room.
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+}
+
+}  // namespace
+}  // namespace penumbra
