@@ -56,7 +56,7 @@ struct HierarchyNode {
 struct ElementFloor {
   double area = 0.0;
   double edge = 0.0;
-  int maxDepth = 6;
+  int maxDepth = 6;  // at most 255 (the depth is a byte)
 };
 
 class Hierarchy {

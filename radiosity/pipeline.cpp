@@ -300,7 +300,9 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   const RadiositySettings& settings = options.settings;
   StatusLine status("hierarchical", options.showProgress);
   HierarchicalOptions h;
-  h.floor = {settings.maxElementArea, settings.maxElementEdge};
+  // The limits bound the leaves; only without either does a depth have to.
+  const bool limited = settings.maxElementArea > 0.0 || settings.maxElementEdge > 0.0;
+  h.floor = {settings.maxElementArea, settings.maxElementEdge, limited ? 24 : 6};
   h.visibility = visibility.value().get();
   h.seed = options.seed;
   h.solve = reportingTo(options, status, false);

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "radiosity/display.h"
 #include "radiosity/form_factors.h"
+#include "radiosity/hierarchy.h"
 #include "tests/radiosity/test_meshes.h"
 #include "tests/radiosity/view_factors.h"
 
@@ -219,6 +222,60 @@ TEST(Hierarchical, ElongatedRoomWithSmallLampAbsorbsWhatItEmits) {
   }
   // The lamp's back faces the ceiling 0.5 m above it; nothing leaves the room.
   EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// One quad split four levels deep along one edge of a quarter left whole:
+/// that edge has hanging vertices of three levels (no 2:1 rule).
+/// The display's vertex values must run linearly along every leaf edge
+/// through them, or the Gouraud surface has cracks.
+TEST(Hierarchical, DisplayHasNoCracksAtTJunctionsOfAnyDepth) {
+  RadiosityMesh roots;
+  addPolygonPatch(roots, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, 0, 0, {});
+  addPolygonPatch(roots, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}}, 0, 1, {});
+  Hierarchy tree(roots, test::uniformSystem(roots, 0.5, 0.0), {});
+  // Quarter 1 of the quad, then its quarter 0, then that one's quarter 3:
+  // each touches the edge quarter 0 of the quad (left whole) shares with
+  // quarter 1, so that edge carries midpoints of three levels.
+  tree.split(0);
+  const std::uint32_t quarter = tree[0].children[1];
+  tree.split(quarter);
+  const std::uint32_t sixteenth = tree[quarter].children[0];
+  tree.split(sixteenth);
+  tree.split(tree[sixteenth].children[3]);
+  std::vector<std::uint32_t> leafNode;
+  const RadiosityMesh leaves = tree.leafMesh(roots, leafNode);
+  std::vector<DVec3> values(leaves.size());
+  for (std::size_t e = 0; e < values.size(); ++e) values[e] = DVec3(double(e * e % 17), 0.0, 0.0);  // any values
+  const std::vector<DVec3> vb = vertexRadiosity(leaves, values);
+  std::vector<std::uint32_t> floorVertices;
+  for (const Element& e : leaves.elements)
+    floorVertices.insert(floorVertices.end(), e.vertices.begin(), e.vertices.begin() + e.vertexCount);
+  std::sort(floorVertices.begin(), floorVertices.end());
+  floorVertices.erase(std::unique(floorVertices.begin(), floorVertices.end()), floorVertices.end());
+  int hanging = 0;
+  for (const Element& e : leaves.elements) {
+    for (std::uint32_t k = 0; k < e.vertexCount; ++k) {
+      const std::uint32_t a = e.vertices[k], b = e.vertices[(k + 1) % e.vertexCount];
+      const DVec3 pa = leaves.vertices[a], pb = leaves.vertices[b];
+      const double length = glm::length(pb - pa);
+      for (const std::uint32_t v : floorVertices) {
+        if (v == a || v == b) continue;
+        const DVec3 p = leaves.vertices[v];
+        const double t = glm::dot(p - pa, pb - pa) / (length * length);
+        if (t <= 1e-9 || t >= 1 - 1e-9 || glm::length(pa + t * (pb - pa) - p) > 1e-12) continue;
+        ++hanging;
+        const double expected = (1 - t) * vb[a].x + t * vb[b].x;
+        ASSERT_NEAR(vb[v].x, expected, 1e-9 * std::max(1e-3, std::abs(expected))) << "vertex " << v;
+      }
+    }
+  }
+  EXPECT_GE(hanging, 3);
 }
 
 }  // namespace
