@@ -188,6 +188,41 @@ TEST(RadiosityCommand, TessellationToleranceBoundsTheSpheresArea) {
   }
 }
 
+TEST(RadiosityCommand, HierarchicalSolvesWithoutAMatrix) {
+  TempDir dir("radiosity-hierarchical");
+  const std::string args = "radiosity " + sourcePath("scenes/cornell-box.json") +
+                           " --solver hierarchical --max-element-area 20000 -q --report " +
+                           (dir / "report.csv").string() + " --patches " + (dir / "patches.csv").string() +
+                           " --stats " + (dir / "stats.json").string() + " -o " + (dir / "cornell.png").string();
+  CliResult r = runCli(args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_GT(std::filesystem::file_size(dir / "cornell.png"), 1000u);
+  const nlohmann::json stats = nlohmann::json::parse(readText(dir / "stats.json"));
+  EXPECT_EQ(stats["solver"]["name"], "hierarchical");
+  EXPECT_EQ(stats["solver"]["storage"], "hierarchical");
+  EXPECT_EQ(stats["solver"]["converged"], 1);
+  EXPECT_GT(stats["hierarchical"]["links"].get<std::int64_t>(), 0);
+  const std::int64_t elements = stats["mesh"]["elements"];
+  const std::string patches = readText(dir / "patches.csv");
+  EXPECT_EQ(std::count(patches.begin(), patches.end(), '\n'), elements + 1);
+  // The header and one report row per iteration of every pass.
+  const std::string report = readText(dir / "report.csv");
+  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), stats["solver"]["iterations"].get<std::int64_t>() + 1);
+  const double emitted = stats["energy"]["emitted"], absorbed = stats["energy"]["absorbed"],
+               escaped = stats["energy"]["escaped"];
+  EXPECT_NEAR(absorbed + escaped, emitted, 0.01 * emitted);
+}
+
+TEST(RadiosityCommand, HierarchicalRefusesTheMatrix) {
+  TempDir dir("radiosity-hierarchical-matrix");
+  CliResult r = runCli("radiosity " + sourcePath("scenes/cornell-box.json") + " --solver hierarchical --matrix " +
+                       (dir / "matrix.csv").string());
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("hierarchical"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--matrix"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "matrix.csv"));
+}
+
 TEST(RadiosityCommand, CudaWithoutADeviceIsRefusedClearly) {
   const std::string patches = (std::filesystem::temp_directory_path() / "penumbra-cuda-refused.csv").string();
   std::filesystem::remove(patches);
