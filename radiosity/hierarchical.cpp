@@ -51,6 +51,11 @@ class Solver {
       area += system.area[i];
     }
     threshold_ = options.epsilon * (area > 0.0 ? emitted / area : 0.0);
+    // The size below which a node need not be split: the floor's area, or a
+    // square of its edge; quadtree children of a node just above it are
+    // down to a quarter of it.
+    const ElementFloor& f = options.floor;
+    floorArea_ = 0.25 * (f.area > 0.0 ? f.area : f.edge * f.edge);
     b_.assign(tree_.size(), DVec3(0.0));
     for (std::uint32_t i = 0; i < roots.size(); ++i) b_[i] = tree_[i].emission;
     pull(tree_.root());
@@ -91,7 +96,12 @@ class Solver {
   }
 
   double oracle(std::uint32_t i, std::uint32_t j) const {
-    return maxChannel(tree_[i].reflectance) * maxChannel(b_[j]) * formFactorBound(i, j);
+    // A receiver smaller than the floor counts by its share of a floor-sized
+    // element: detail the floor says not to resolve is not refined for. Without
+    // it the many tiny triangles of a model would link to every neighbour.
+    const double a = tree_[i].area;
+    const double share = floorArea_ > 0.0 && a < floorArea_ ? a / floorArea_ : 1.0;
+    return maxChannel(tree_[i].reflectance) * maxChannel(b_[j]) * formFactorBound(i, j) * share;
   }
 
   /// Links for the transfer i <- j, refined while the oracle asks and the nodes allow.
@@ -233,6 +243,7 @@ class Solver {
   Hierarchy tree_;
   const HierarchicalOptions& options_;
   double threshold_ = 0.0;
+  double floorArea_ = 0.0;
   std::vector<DVec3> b_, gathered_, total_;
   std::vector<double> open_;  // per node: the open fraction of an element, 1 for clusters
   std::vector<Link> links_;
