@@ -34,8 +34,8 @@ Status checkDenseFormFactorsFit(std::size_t n, double availableBytes, double fra
   return Error{fmt::format(
       "the dense form-factor matrix for {} elements needs {:.2f} GiB ({} x {} floats) but only {:.2f} GiB of the "
       "{:.2f} GiB available may be used; use larger elements (raise radiosity.max_element_area so that at most {:.0f} "
-      "elements remain, an area {:.1f} times larger) or --solver southwell, which computes one row of F at a time "
-      "in O(n) memory",
+      "elements remain, an area {:.1f} times larger), --solver southwell, which computes one row of F at a time "
+      "in O(n) memory, or --solver hierarchical, which needs no F",
       n, needed / gib, n, n, usable / gib, availableBytes / gib, fittingElements,
       double(n) / std::max(1.0, fittingElements))};
 }

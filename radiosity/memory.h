@@ -15,8 +15,8 @@ std::optional<double> availableMemoryBytes();
 
 /// Whether a dense F for n elements fits in `fraction` of `availableBytes`.
 /// The Error says how much F needs, how much there is, and the two ways out:
-/// larger elements (max_element_area), or --solver southwell, which computes
-/// one row of F at a time in O(n) memory.
+/// larger elements (max_element_area), --solver southwell, which computes
+/// one row of F at a time in O(n) memory, or --solver hierarchical (no F).
 Status checkDenseFormFactorsFit(std::size_t n, double availableBytes, double fraction = 0.8);
 
 /// Bytes per second at which all threads together stream-read a buffer of

@@ -12,6 +12,7 @@ TEST(Memory, DenseMatrixThatDoesNotFitIsRefusedWithAdvice) {
   EXPECT_NE(s.message().find("37.25 GiB"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("max_element_area"), std::string::npos);
   EXPECT_NE(s.message().find("southwell"), std::string::npos);
+  EXPECT_NE(s.message().find("hierarchical"), std::string::npos);
 }
 
 TEST(Memory, SmallMatrixFits) {

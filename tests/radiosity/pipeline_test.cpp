@@ -183,6 +183,13 @@ TEST(Pipeline, DenseMatrixTooLargeIsRefusedOrSolvedOnDemand) {
   EXPECT_EQ(onDemand->stats.number("form_factors.negative", -1.0), 0.0);
   EXPECT_EQ(onDemand->stats.number("form_factors.not_finite", -1.0), 0.0);
   EXPECT_LE(onDemand->stats.number("form_factors.max_row_sum", 2.0), 1.0 + 1e-6);
+  // Hierarchical radiosity forms no F: the memory check does not apply to it.
+  o.settings.solver = SolverKind::Hierarchical;
+  o.settings.maxElementArea = 20000;
+  Result<RadiosityResult> hierarchical = solveRadiosity(scene, o, diagnostics);
+  ASSERT_TRUE(hierarchical.ok()) << hierarchical.error().message;
+  EXPECT_TRUE(hierarchical->solution.converged);
+  EXPECT_FALSE(hierarchical->formFactors.has_value());
 }
 
 // Progress wraps the solver's callback to feed the status line: the
