@@ -141,11 +141,13 @@ int runRadiosity(const RadiosityArgs& a, bool verbose) {
   const char* ending = r.solution.cancelled ? " (interrupted: the files hold this iterate)"
                       : r.solution.converged  ? ""
                                               : " (not converged)";
+  // The hierarchical solver has its own link factors: --form-factors does not apply to it.
+  const std::string method = options.settings.solver == SolverKind::Hierarchical
+                                 ? fmt::format("{} hierarchical links", r.stats.number("hierarchical.links"))
+                                 : fmt::format("{} form factors", settingName(options.settings.formFactors));
   if (!a.quiet || r.solution.cancelled)
-    fmt::print("solved {} elements with {} form factors and {}: {} iterations, relative residual {:.3g}{}\n",
-               r.mesh.size(), settingName(options.settings.formFactors), settingName(options.settings.solver),
-               r.solution.iterations,
-               r.solution.residual, ending);
+    fmt::print("solved {} elements with {} and {}: {} iterations, relative residual {:.3g}{}\n", r.mesh.size(),
+               method, settingName(options.settings.solver), r.solution.iterations, r.solution.residual, ending);
   if (a.device == "cuda")
     if (const Stats::Value* exchange = r.stats.find("gpu.exchange"))
       fmt::print("on {} GPU(s), F in {}; B blocks exchanged by {}\n", std::int64_t(r.stats.number("gpu.count")),
