@@ -20,6 +20,8 @@ struct LoadedPlugin {
   std::string problem;  // why there is no table
 };
 
+#if PENUMBRA_HAS_OPENIMAGEIO
+
 /// The folder of the binary that holds this code (the executable, or the
 /// shared library the engine is linked into), and the executable's.
 std::vector<std::filesystem::path> binaryFolders() {
@@ -54,6 +56,7 @@ std::vector<std::string> candidatePaths() {
 #endif
   return paths;
 }
+#endif
 
 LoadedPlugin load() {
   LoadedPlugin plugin;
