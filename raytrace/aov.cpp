@@ -72,6 +72,24 @@ std::string AovSet::names() {
   return out;
 }
 
+AovSet AovSet::fromBits(std::uint8_t bits) {
+  AovSet set;
+  for (const AovName& a : kAovs)
+    if ((bits & std::uint8_t(a.aov)) != 0) set.add(a.aov);
+  return set;
+}
+
+std::vector<std::span<std::byte>> AovTile::sumBytes() {
+  return {std::as_writable_bytes(std::span(weightSum_)), std::as_writable_bytes(std::span(coverage_)),
+          std::as_writable_bytes(std::span(albedo_)), std::as_writable_bytes(std::span(normal_)),
+          std::as_writable_bytes(std::span(depth_))};
+}
+
+std::vector<std::span<const std::byte>> AovTile::sumBytes() const {
+  return {std::as_bytes(std::span(weightSum_)), std::as_bytes(std::span(coverage_)), std::as_bytes(std::span(albedo_)),
+          std::as_bytes(std::span(normal_)), std::as_bytes(std::span(depth_))};
+}
+
 void AovTile::reset(const TileRect& rect, AovSet aovs) {
   rect_ = rect;
   aovs_ = aovs;

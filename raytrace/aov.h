@@ -10,7 +10,9 @@
 //   depth     the nearest camera-space depth (distance from the eye along the view axis) among the
 //             pixel's samples, scene units; +inf where every sample missed
 //   variance  the estimated variance of the pixel's value (the film's weighted mean), per channel
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +40,10 @@ class AovSet {
   bool empty() const { return bits_ == 0; }
   /// Whether any layer needs the first-hit pass (all but variance do).
   bool needsFirstHits() const { return (bits_ & ~std::uint8_t(Aov::Variance)) != 0; }
+  /// The set as one byte and back, for checkpoints; bits no AOV has are dropped.
+  std::uint8_t bits() const { return bits_; }
+  static AovSet fromBits(std::uint8_t bits);
+  bool operator==(const AovSet&) const = default;
 
  private:
   std::uint8_t bits_ = 0;
@@ -51,6 +57,9 @@ class AovTile {
   /// their first hits; returns the rays traced.
   std::uint64_t addSamples(const RenderContext& context, std::uint32_t sampleBegin, std::uint32_t sampleEnd);
   const TileRect& rect() const { return rect_; }
+  /// The sums as raw bytes, like FilmTile::sumBytes(); their sizes follow from reset().
+  std::vector<std::span<std::byte>> sumBytes();
+  std::vector<std::span<const std::byte>> sumBytes() const;
 
   /// Writes the tile's resolved values into the layers made by makeAovLayers.
   void writeTo(std::vector<ImageLayer>& layers, const TileRect& window, const FilmTile& film) const;

@@ -29,6 +29,18 @@ void FilmTile::addMoments(std::size_t i, const DVec3& radiance, double weight) {
   squaredWeightSum_[i] += w2;
 }
 
+std::vector<std::span<std::byte>> FilmTile::sumBytes() {
+  return {std::as_writable_bytes(std::span(weightedSum_)), std::as_writable_bytes(std::span(weightSum_)),
+          std::as_writable_bytes(std::span(squaredWeightedSquares_)),
+          std::as_writable_bytes(std::span(squaredWeightedSum_)), std::as_writable_bytes(std::span(squaredWeightSum_))};
+}
+
+std::vector<std::span<const std::byte>> FilmTile::sumBytes() const {
+  return {std::as_bytes(std::span(weightedSum_)), std::as_bytes(std::span(weightSum_)),
+          std::as_bytes(std::span(squaredWeightedSquares_)), std::as_bytes(std::span(squaredWeightedSum_)),
+          std::as_bytes(std::span(squaredWeightSum_))};
+}
+
 Rgb FilmTile::pixel(int x, int y) const {
   const std::size_t i = index(x, y);
   if (weightSum_[i] == 0.0) return Rgb(0.0f);

@@ -8,7 +8,9 @@
 // A pixel is sum(w L) / sum(w), the sums in double: for an image of constant
 // radiance L the quotient rounds back to L exactly, for every filter, negative
 // Mitchell weights included.
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -59,6 +61,13 @@ class FilmTile {
   /// The estimated variance of the pixel's value (the weighted mean), per
   /// channel: sum w^2 (L - mean)^2 / (sum w)^2. Zero without keepMoments().
   Rgb variance(int x, int y) const;
+
+  /// The sums as raw bytes, in a fixed order, so that a checkpoint
+  /// (raytrace/checkpoint.h) restores them exactly; their sizes follow from
+  /// reset() and keepMoments(), which a restore calls first.
+  std::vector<std::span<std::byte>> sumBytes();
+  std::vector<std::span<const std::byte>> sumBytes() const;
+  void setRejectedSamples(std::uint64_t count) { rejectedSamples_ = count; }
 
  private:
   std::size_t index(int x, int y) const { return rect_.index(x, y); }

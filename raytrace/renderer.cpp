@@ -49,21 +49,9 @@ constexpr std::size_t kMaxPassStateBytes = std::size_t(2) << 30;
 /// cancellation is met soon after it is reached.
 constexpr std::uint32_t kMaxPassSamples = 64;
 
-/// What a tile keeps between the passes that add samples to it.
-struct TileState {
-  TileBuffer buffer;
-  AovTile aov;
-
-  void reset(const TileRect& rect, AovSet aovs) {
-    buffer.reset(rect);
-    if (aovs.has(Aov::Variance)) buffer.film.keepMoments();
-    aov.reset(rect, aovs);
-  }
-};
-
 /// What each TBB thread sums over the tiles it renders.
 struct ThreadState {
-  TileState tile;  // reused tile after tile when the render is one pass
+  TileSums tile;  // reused tile after tile when the render is one pass
   RayCounters rays;
   std::uint64_t aovRays = 0;
   std::uint64_t rejectedSamples = 0;
@@ -116,7 +104,48 @@ Status checkCrop(const Camera& camera, const TileRect& crop) {
   return {};
 }
 
+using Passes = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+/// The tiles' sums taken from a render stopped early, each checked to be of
+/// this render's tiles and to end at one of its pass boundaries.
+Result<std::vector<TileSums>> resumedSums(const RenderState& state, const TileRect& window,
+                                          std::uint32_t samplesPerPixel, AovSet aovs,
+                                          const std::vector<TileRect>& tiles, const Passes& passes) {
+  const auto rect = [](const TileRect& r) { return fmt::format("{},{},{},{}", r.x0, r.y0, r.x1, r.y1); };
+  if (passes.size() < 2)
+    return Error{"this render takes all its samples at once (adaptive sampling, or a film too large to keep between "
+                 "passes), so it cannot continue another"};
+  if (state.window.x0 != window.x0 || state.window.y0 != window.y0 || state.window.x1 != window.x1 ||
+      state.window.y1 != window.y1)
+    return Error{fmt::format("the render to continue is of the window {}, this one of {}", rect(state.window), rect(window))};
+  if (state.samplesPerPixel != samplesPerPixel)
+    return Error{fmt::format("the render to continue takes {} samples per pixel, this one {}", state.samplesPerPixel,
+                             samplesPerPixel)};
+  if (!(state.aovs == aovs)) return Error{"the render to continue computes other AOVs than this one"};
+  if (state.tiles.size() != tiles.size())
+    return Error{fmt::format("the render to continue has {} tiles, this one {}", state.tiles.size(), tiles.size())};
+  std::vector<TileSums> sums = state.tiles;
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    const TileRect& r = sums[t].buffer.film.rect();
+    if (r.x0 != tiles[t].x0 || r.y0 != tiles[t].y0 || r.x1 != tiles[t].x1 || r.y1 != tiles[t].y1)
+      return Error{fmt::format("tile {} of the render to continue is {}, this render's is {}", t, rect(r), rect(tiles[t]))};
+    const std::uint32_t done = sums[t].samplesDone;
+    const bool boundary =
+        done == 0 || std::any_of(passes.begin(), passes.end(), [&](const auto& pass) { return pass.second == done; });
+    if (!boundary)
+      return Error{fmt::format("tile {} of the render to continue has {} samples, which ends none of its passes", t, done)};
+  }
+  return sums;
+}
+
 }  // namespace
+
+void TileSums::reset(const TileRect& rect, AovSet aovs) {
+  buffer.reset(rect);
+  if (aovs.has(Aov::Variance)) buffer.film.keepMoments();
+  aov.reset(rect, aovs);
+  samplesDone = 0;
+}
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> samplePasses(std::uint32_t samplesPerPixel) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> passes;
@@ -195,23 +224,50 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
         inPasses ? samplePasses(context.samplesPerPixel)
                  : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{0, context.samplesPerPixel}};
     // One pass needs no state beyond the tile in hand; several keep every tile's.
-    std::vector<TileState> tileStates(passes.size() > 1 ? tiles.size() : 0);
+    std::vector<TileSums> tileStates(passes.size() > 1 ? tiles.size() : 0);
+    std::uint32_t resumedFrom = 0;
+    if (options.resume) {
+      Result<std::vector<TileSums>> resumed = resumedSums(*options.resume, window, context.samplesPerPixel,
+                                                          options.aovs, tiles, passes);
+      if (!resumed) {
+        failure = Error{"cannot continue the render: " + resumed.error().message};
+        return;
+      }
+      tileStates = std::move(resumed.value());
+      resumedFrom = context.samplesPerPixel;
+      for (const TileSums& tile : tileStates) resumedFrom = std::min(resumedFrom, tile.samplesDone);
+      // Tiles that have every sample take no pass below, so their pixels are written now.
+      for (const TileSums& tile : tileStates) {
+        film.writeTile(tile.buffer.film);
+        tile.aov.writeTo(out.image.layers, window, tile.buffer.film);
+      }
+    }
     const std::uint64_t pixels = std::uint64_t(window.width()) * std::uint64_t(window.height());
     Progress progress("render", pixels * context.samplesPerPixel, "samples", options.showProgress);
     tbb::enumerable_thread_specific<ThreadState> perThread;
     const auto cancelled = [&] { return options.cancel && options.cancel->requested(); };
-    std::atomic<std::uint64_t> samplesDone{0};
+    std::uint64_t samplesResumed = 0;
+    for (std::size_t t = 0; t < tileStates.size(); ++t)
+      samplesResumed += std::uint64_t(tiles[t].width()) * std::uint64_t(tiles[t].height()) * tileStates[t].samplesDone;
+    progress.advance(samplesResumed);
+    std::atomic<std::uint64_t> samplesDone{samplesResumed};
     const Clock::time_point renderStart = Clock::now();
     for (const auto& [sampleBegin, sampleEnd] : passes) {
-      std::atomic<std::size_t> tilesDone{0};
+      std::atomic<std::size_t> tilesDone{0}, tilesRendered{0};
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
         ThreadState& thread = perThread.local();
         for (std::size_t t = range.begin(); t != range.end(); ++t) {
+          TileSums& tile = tileStates.empty() ? thread.tile : tileStates[t];
+          // A continued render's tile may have this pass already.
+          if (!tileStates.empty() && tile.samplesDone >= sampleEnd) {
+            tilesDone.fetch_add(1, std::memory_order_relaxed);
+            continue;
+          }
           if (cancelled()) return;
-          TileState& tile = tileStates.empty() ? thread.tile : tileStates[t];
           if (tileStates.empty() || sampleBegin == 0) tile.reset(tiles[t], options.aovs);
           integrator.renderTile(TileContext{&context, tiles[t], sampleBegin, sampleEnd}, tile.buffer);
           thread.aovRays += tile.aov.addSamples(context, sampleBegin, sampleEnd);
+          tile.samplesDone = sampleEnd;
           film.writeTile(tile.buffer.film);
           tile.aov.writeTo(out.image.layers, window, tile.buffer.film);
           thread.rays += tile.buffer.rays;
@@ -223,20 +279,24 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
           if (options.onProgress)
             options.onProgress(samplesDone.fetch_add(samples) + samples, pixels * context.samplesPerPixel);
           tilesDone.fetch_add(1, std::memory_order_relaxed);
+          tilesRendered.fetch_add(1, std::memory_order_relaxed);
         }
       });
-      out.samplesMost = sampleEnd;
       if (tilesDone.load() < tiles.size()) {
         out.completion = Completion::Cancelled;
+        out.samplesMost = sampleEnd;
         break;
       }
-      out.samplesAll = sampleEnd;
-      if (options.timeLimitSeconds > 0.0 && sampleEnd < context.samplesPerPixel &&
+      out.samplesAll = out.samplesMost = sampleEnd;
+      // A pass that a continued render had whole took no time of this one's.
+      if (options.timeLimitSeconds > 0.0 && sampleEnd < context.samplesPerPixel && tilesRendered.load() > 0 &&
           secondsSince(renderStart) >= options.timeLimitSeconds) {
         out.completion = Completion::TimeLimit;
         break;
       }
     }
+    if (!tileStates.empty())
+      for (const TileSums& tile : tileStates) out.samplesMost = std::max(out.samplesMost, tile.samplesDone);
     const double renderSeconds = secondsSince(renderStart);
     progress.finish();
 
@@ -247,13 +307,14 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
       aovRays += s.aovRays;
       rejected += s.rejectedSamples;
     }
-    for (const TileState& tile : tileStates) rejected += tile.buffer.film.rejectedSamples();
+    for (const TileSums& tile : tileStates) rejected += tile.buffer.film.rejectedSamples();
     stats.set("render.integrator", std::string(integrator.name()));
     stats.set("render.filter", std::string(settingName(settings.filter)));
     stats.set("render.seconds", renderSeconds);
     stats.set("render.spp", std::int64_t(context.samplesPerPixel));
     stats.set("render.passes", std::int64_t(passes.size()));
     stats.set("render.samples_done", std::int64_t(out.samplesAll));
+    if (options.resume) stats.set("render.resumed_from", std::int64_t(resumedFrom));
     if (out.partial()) stats.set("render.partial", std::string(out.completion == Completion::Cancelled ? "cancelled" : "time limit"));
     if (aovRays > 0) stats.set("rays.aov", std::int64_t(aovRays));
     stats.set("render.rejected_samples", std::int64_t(rejected));
@@ -276,6 +337,12 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     std::vector<ImageLayer> layers = std::move(out.image.layers);
     out.image = film.takeImage();
     out.image.layers = std::move(layers);
+    if (options.keepState && out.partial() && !tileStates.empty()) {
+      // Tiles a cancellation kept from their first pass have empty sums, but of their own rectangle.
+      for (std::size_t t = 0; t < tiles.size(); ++t)
+        if (tileStates[t].samplesDone == 0) tileStates[t].reset(tiles[t], options.aovs);
+      out.state = RenderState{window, context.samplesPerPixel, options.aovs, std::move(tileStates)};
+    }
   });
   if (!failure) return failure.error();
   return Result<RenderOutput>(std::move(out));

@@ -16,10 +16,33 @@
 #include "engine/status.h"
 #include "raytrace/aov.h"
 #include "raytrace/film.h"
+#include "raytrace/integrator.h"
 
 namespace penumbra {
 
-class Integrator;
+/// One tile's sums between sample passes.
+struct TileSums {
+  TileBuffer buffer;  // the film's sums; its ray counts are zero between tiles
+  AovTile aov;
+  /// Samples [0, samplesDone) of every pixel of the tile are in the sums: a
+  /// pass boundary (samplePasses), the same for every tile unless a
+  /// cancelled pass stopped half-way.
+  std::uint32_t samplesDone = 0;
+
+  /// Empty sums of the rectangle, with what `aovs` needs kept.
+  void reset(const TileRect& rect, AovSet aovs);
+};
+
+/// The sums of a render stopped before its last pass, from which another
+/// render of the same scene and settings continues (RenderOptions::resume) to
+/// the image it would have made uninterrupted; raytrace/checkpoint.h keeps it
+/// in a file.
+struct RenderState {
+  TileRect window;
+  std::uint32_t samplesPerPixel = 0;  // the stratified count the render takes (squareSampleCount)
+  AovSet aovs;
+  std::vector<TileSums> tiles;  // in the order of Film::tiles
+};
 
 /// Makes the integrator called `name`. Layers above raytrace (radiosity's
 /// `radiosity` and `hybrid`) hand one to render() that knows more names.
@@ -45,6 +68,14 @@ struct RenderOptions {
   /// Called from the worker threads after each tile with the samples done
   /// and the samples asked for over the window; it must be thread-safe and quick.
   std::function<void(std::uint64_t done, std::uint64_t total)> onProgress;
+  /// When the render stops early, hand back its sums in RenderOutput::state,
+  /// so that it can be continued.
+  bool keepState = false;
+  /// Continue this render's sums rather than start from none: the tiles take
+  /// only the passes they lack. It must be of the same window, samples per
+  /// pixel and AOVs (checked), and of the same scene and settings (the
+  /// caller's to check: raytrace/checkpoint.h).
+  const RenderState* resume = nullptr;
 };
 
 /// Why an image holds fewer samples than asked for.
@@ -58,6 +89,10 @@ struct RenderOutput {
   /// cancelled pass stopped half-way.
   std::uint32_t samplesAll = 0;
   std::uint32_t samplesMost = 0;
+  /// With RenderOptions::keepState, when partial: what a later render
+  /// continues from. Absent where the render took every sample of a tile at
+  /// once (adaptive sampling, or a film too large to keep between passes).
+  std::optional<RenderState> state;
   bool partial() const { return completion != Completion::Complete; }
 };
 
