@@ -2,7 +2,9 @@
 // write the image and the figures.
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include "engine/image_io.h"
 #include "engine/progress.h"
 #include "radiosity/render_integrators.h"
+#include "raytrace/checkpoint.h"
 #include "raytrace/render_metadata.h"
 #include "raytrace/renderer.h"
 #include "tools/penumbra/cli_support.h"
@@ -51,6 +54,7 @@ struct RenderArgs {
   std::string device = "cpu";
   int gpus = 0;  // --device cuda: every visible GPU
   std::string statsFile;
+  std::string resume;  // --resume CHECKPOINT
   bool quiet = false;
   bool exrFloat = false;
 };
@@ -90,8 +94,8 @@ Status checkBeforeLoading(const RenderArgs& a, RenderOptions& options) {
     if (!crop) return crop.error();
     options.crop = crop.value();
   }
-  if (a.device == "cuda" && (options.crop || !options.aovs.empty() || a.timeLimit > 0.0))
-    return Error{"--crop, --aov and --time-limit are not available with --device cuda yet; use --device cpu"};
+  if (a.device == "cuda" && (options.crop || !options.aovs.empty() || a.timeLimit > 0.0 || !a.resume.empty()))
+    return Error{"--crop, --aov, --time-limit and --resume are not available with --device cuda yet; use --device cpu"};
   std::vector<OutputFile> outputs = {{a.output, "-o", OutputKind::Image}, {a.statsFile, "--stats", OutputKind::Json}};
   // The layers that will need files of their own beside the image.
   for (const ImageLayer& layer : makeAovLayers(options.aovs, 1, 1)) {
@@ -118,10 +122,41 @@ std::string summaryLine(const std::string& file, const Image& image, const Rende
   return line;
 }
 
+/// What the render's identity (raytrace/checkpoint.h) lacks: the scene text
+/// and the command line's changes to it.
+RenderIdentity commandIdentity(const RenderArgs& a, const Scene& scene, const RenderOptions& options) {
+  RenderIdentity id = renderIdentity(scene, options);
+  id.emplace_back("scene_hash", fileHash(a.scene.file));
+  std::string sets;
+  for (const std::string& set : a.scene.sets) sets += (sets.empty() ? "" : " ") + set;
+  id.emplace_back("set", sets.empty() ? "none" : sets);
+  return id;
+}
+
+/// For tests that must stop a render at a chosen moment: the environment's
+/// PENUMBRA_TEST_INTERRUPT_AFTER_SAMPLES=N sends this process SIGINT once N
+/// samples are done, through the same path as a user's Ctrl-C.
+std::function<void(std::uint64_t, std::uint64_t)> testInterrupt() {
+  const char* after = std::getenv("PENUMBRA_TEST_INTERRUPT_AFTER_SAMPLES");
+  if (!after || *after == '\0') return {};
+  const std::uint64_t samples = std::strtoull(after, nullptr, 10);
+  auto sent = std::make_shared<std::atomic<bool>>(false);
+  return [samples, sent](std::uint64_t done, std::uint64_t) {
+    if (done >= samples && !sent->exchange(true)) std::raise(SIGINT);
+  };
+}
+
 int runRender(const RenderArgs& a, bool verbose) {
   const auto start = std::chrono::steady_clock::now();
   RenderOptions options;
   if (Status s = checkBeforeLoading(a, options); !s) return reportError(s.message());
+
+  std::optional<RenderCheckpoint> checkpoint;
+  if (!a.resume.empty()) {
+    Result<RenderCheckpoint> read = readCheckpoint(a.resume);
+    if (!read) return reportError(read.error().message);
+    checkpoint = std::move(read.value());
+  }
 
   Diagnostics diagnostics;
   Result<Scene> loaded = loadScene(a.scene, diagnostics);
@@ -135,6 +170,14 @@ int runRender(const RenderArgs& a, bool verbose) {
   options.showProgress = !a.quiet && Progress::stderrIsTerminal();
   options.integratorFactory = radiosityIntegratorFactory();  // adds radiosity and hybrid
   options.timeLimitSeconds = a.timeLimit;
+  options.keepState = a.device == "cpu";
+  const RenderIdentity identity = commandIdentity(a, scene, options);
+  if (checkpoint) {
+    if (Status s = checkSameRender(checkpoint->identity, identity); !s)
+      return reportError(fmt::format("--resume '{}': {}", a.resume, s.message()));
+    options.resume = &checkpoint->state;
+  }
+  options.onProgress = testInterrupt();
 
   RenderOutput out;
   if (a.device == "cuda") {
@@ -159,6 +202,8 @@ int runRender(const RenderArgs& a, bool verbose) {
     out = std::move(rendered.value());
     out.stats.set("device", std::string("cpu"));
   }
+  options.resume = nullptr;
+  checkpoint.reset();  // its sums are in `out` now
 
   ImageMetadata meta = renderMetadata(scene, options, out);
   meta.attributes.emplace_back("penumbra:command_line", commandLine());
@@ -169,6 +214,18 @@ int runRender(const RenderArgs& a, bool verbose) {
   display.toneMap = options.settings.toneMap;
   display.exrFullFloat = a.exrFloat;
   if (Status s = writeImage(a.output, out.image, meta, display); !s) return reportError(s.message());
+  // After the image, so that a checkpoint never stands beside an older image than its own.
+  const std::filesystem::path checkpointFile = checkpointFileFor(a.output);
+  if (out.state) {
+    if (Status s = writeCheckpoint(checkpointFile, RenderCheckpoint{identity, std::move(*out.state)}); !s)
+      return reportError(s.message());
+    out.state.reset();
+    out.stats.set("output.checkpoint", checkpointFile.string());
+  } else {
+    // This image has none (it is complete, or cannot be continued); an older one beside it would only mislead.
+    std::error_code ignored;
+    std::filesystem::remove(checkpointFile, ignored);
+  }
 
   out.stats.set("scene.file", a.scene.file);
   out.stats.set("output.file", a.output);
@@ -179,6 +236,14 @@ int runRender(const RenderArgs& a, bool verbose) {
   const double totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet || out.partial())
     fmt::print("{}\n", summaryLine(a.output, out.image, options.settings, out, totalSeconds));
+  if (out.partial()) {
+    if (out.stats.find("output.checkpoint"))
+      fmt::print("wrote the checkpoint {}; the same command with --resume {} continues it\n", checkpointFile.string(),
+                 checkpointFile.string());
+    else
+      fmt::print("no checkpoint: this render takes every sample of a tile at once (adaptive sampling, or a film too "
+                 "large to keep between passes), so it cannot be continued\n");
+  }
   return out.completion == Completion::Cancelled ? kExitInterrupted : kExitSuccess;
 }
 
@@ -192,7 +257,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->footer(
       "Defaults in brackets are the built-in ones: the scene's \"render\" section overrides them, and the flags "
       "override the scene. Exit status: 0 success, 1 bad input, 2 usage, 130 interrupted (the image of the "
-      "samples done is written, marked partial).");
+      "samples done is written, marked partial, with a checkpoint beside it that --resume continues).");
   addSceneOptions(*cmd, args->scene);
   cmd->add_option("-o,--output", args->output,
                   "Output image; the format follows the extension: .exr (linear), .png/.jpg (sRGB, tone-mapped), .hdr, "
@@ -243,6 +308,10 @@ Runner addRenderCommand(CLI::App& app) {
                   "--device cuda: share the image's rows over this many GPUs (0: every visible one; "
                   "CUDA_VISIBLE_DEVICES chooses which) [default: 0]")
       ->check(CLI::Range(0, 1024));
+  cmd->add_option("--resume", args->resume,
+                  "Continue the render stopped early whose checkpoint (OUT.penumbra-checkpoint) this is, to the image "
+                  "an uninterrupted render makes; give the same scene and flags as the stopped render")
+      ->type_name("CHECKPOINT");
   cmd->add_option("--stats", args->statsFile, "Write the run's figures as JSON to this file (.json)");
   cmd->add_option("--exposure", args->exposure, note("Exposure in stops for .png/.jpg", defaults.exposure))
       ->check(within(limits::kExposure));
