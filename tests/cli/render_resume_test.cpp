@@ -78,6 +78,36 @@ TEST(RenderResume, AnInterruptedRenderContinuesToTheBytesOfAnUninterruptedOne) {
   }
 }
 
+TEST(RenderResume, ATimeLimitLeavesACheckpointToo) {
+  TempDir dir("resume-time-limit");
+  const auto ref = dir / "ref.pfm", out = dir / "out.pfm";
+  const auto checkpoint = dir / "out.pfm.penumbra-checkpoint";
+  CliResult r = runCli("render " + kCornell + " -o " + ref.string() + kRender);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // The first pass ends past any limit: it is the last.
+  r = runCli("render " + kCornell + " -o " + out.string() + kRender + " --time-limit 1e-9");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("partial (time limit): 1 of 16"), std::string::npos) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(checkpoint));
+  // The limit is not the render's: the continuation may drop it.
+  r = runCli("render " + kCornell + " -o " + out.string() + kRender + " --resume " + checkpoint.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(readBytes(out), readBytes(ref));
+}
+
+TEST(RenderResume, ARenderThatCannotBeContinuedSaysSoAndLeavesNoStaleCheckpoint) {
+  TempDir dir("resume-adaptive");
+  const auto out = dir / "out.pfm";
+  const auto checkpoint = dir / "out.pfm.penumbra-checkpoint";
+  writeBytes(checkpoint, "a checkpoint of an older render");
+  // Adaptive sampling gives each tile all its samples at once.
+  CliResult r = runInterruptedAfter(1, "render " + kCornell + " -o " + out.string() +
+                                           " --integrator whitted --adaptive 0.1 --spp 16 --resolution 40x30 -q");
+  ASSERT_EQ(r.exitCode, 130) << r.output;
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
+}
+
 TEST(RenderResume, ACheckpointOfAnotherRenderIsRefusedNamingWhatDiffers) {
   TempDir dir("resume-other");
   const auto out = dir / "out.pfm";
