@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "radiosity/element_geometry.h"
 #include "radiosity/solver_common.h"
@@ -56,6 +57,9 @@ class Solver {
     // down to a quarter of it.
     const ElementFloor& f = options.floor;
     floorArea_ = 0.25 * (f.area > 0.0 ? f.area : f.edge * f.edge);
+    // Without a floor, a thousandth of the scene.
+    minClusterRadius_ = floorArea_ > 0.0 ? std::sqrt(floorArea_)
+                        : tree_.root() != kNoNode ? 1e-3 * tree_[tree_.root()].radius : 0.0;
     b_.assign(tree_.size(), DVec3(0.0));
     for (std::uint32_t i = 0; i < roots.size(); ++i) b_[i] = tree_[i].emission;
     pull(tree_.root());
@@ -87,12 +91,26 @@ class Solver {
     const DVec3 d = s.centroid - a.centroid;
     const double r = glm::length(d);
     const double gap = r - a.radius - s.radius;
-    if (gap <= 0.0 || r <= 0.0) return 1.0;
+    // Reciprocity, A_i F_ij = A_j F_ji <= A_j: a small source cannot fill a
+    // large receiver's view, however close.
+    const double reciprocal = a.area > 0.0 ? s.area / a.area : 1.0;
+    if (gap <= 0.0 || r <= 0.0) return std::min(1.0, reciprocal);
     const DVec3 dir = d / r;
     const double spread = std::min(1.0, (a.radius + s.radius) / r);
     const double cosI = a.cluster() ? 1.0 : std::clamp(glm::dot(a.normal, dir) + spread, 0.0, 1.0);
     const double g = std::min(s.area, tree_.projectedArea(j, -dir) + spread * s.area);
-    return std::min(1.0, g * cosI / (std::numbers::pi * gap * gap));
+    return std::min({1.0, reciprocal, g * cosI / (std::numbers::pi * gap * gap)});
+  }
+
+  /// Whether refinement may open or split node i for a link to another node:
+  /// a cluster no larger than the element floor stands for its members (its
+  /// self-link still opens, so its members' exchange among themselves is
+  /// kept); otherwise a dense model's clusters, whose bounding spheres
+  /// overlap, would be refined against each other down to its triangles.
+  bool refinable(std::uint32_t i) const {
+    const HierarchyNode& n = tree_[i];
+    if (n.cluster()) return n.radius > minClusterRadius_;
+    return tree_.splittable(i);
   }
 
   double oracle(std::uint32_t i, std::uint32_t j) const {
@@ -115,8 +133,10 @@ class Solver {
       return;
     }
     if (facingAway(i, j)) return;
-    if (oracle(i, j) > threshold_) {
-      const bool si = tree_.splittable(i), sj = tree_.splittable(j);
+    const bool wanted = oracle(i, j) > threshold_;
+    if (wanted && links_.size() >= options_.maxLinks) capped_ = true;
+    if (wanted && !capped_) {
+      const bool si = refinable(i), sj = refinable(j);
       if (si || sj) {
         const bool splitReceiver = si && (!sj || tree_[i].radius >= tree_[j].radius);
         const std::uint32_t node = splitReceiver ? i : j;
@@ -190,10 +210,65 @@ class Solver {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         DVec3 sum(0.0);
-        for (std::size_t l = offsets_[i]; l < offsets_[i + 1]; ++l) sum += double(links_[l].k) * sent(links_[l].source);
+        const bool receiverCluster = tree_[std::uint32_t(i)].cluster();
+        for (std::size_t l = offsets_[i]; l < offsets_[i + 1]; ++l) {
+          const std::uint32_t j = links_[l].source;
+          sum += double(links_[l].k) * (receiverCluster || tree_[j].cluster() ? out_[j] : sent(j));
+        }
         gathered_[i] = sum;
       }
     });
+  }
+
+  bool clusterLink(const Link& l) const { return tree_[l.receiver].cluster() || tree_[l.source].cluster(); }
+
+  /// A leaf's power leaves through the links of its own node and of every
+  /// ancestor (a link from a cluster carries each member's share by area),
+  /// so its row sum is the sum over that path of S_a = sum_i A_i K_ia / A_a,
+  /// which a closed scene makes 1. Element-to-element factors are close to
+  /// exact; cluster links are centroid estimates over projected areas
+  /// estimated from above, which overstate it. So where a leaf's row sum
+  /// is over 1, what it sends into cluster links is scaled (sendScale_) to
+  /// bring it to 1: no leaf sends out more than it has.
+  void normaliseRows() {
+    std::vector<double> elementRows(tree_.size(), 0.0), clusterRows(tree_.size(), 0.0);
+    for (const Link& l : links_) {
+      const double a = tree_[l.source].area;
+      if (a > 0.0) (clusterLink(l) ? clusterRows : elementRows)[l.source] += tree_[l.receiver].area * double(l.k) / a;
+    }
+    sendScale_.assign(tree_.size(), 1.0);
+    largestRowSum_ = 0.0;
+    normalise(tree_.root(), 0.0, 0.0, elementRows, clusterRows);
+  }
+  void normalise(std::uint32_t i, double elements, double clusters, const std::vector<double>& elementRows,
+                 const std::vector<double>& clusterRows) {
+    const HierarchyNode& n = tree_[i];
+    elements += elementRows[i];
+    clusters += clusterRows[i];
+    for (std::uint32_t c = 0; c < n.childCount; ++c) normalise(n.children[c], elements, clusters, elementRows, clusterRows);
+    if (!n.leaf()) return;
+    largestRowSum_ = std::max(largestRowSum_, elements + clusters);
+    if (elements + clusters > 1.0 && clusters > 0.0) sendScale_[i] = std::max(0.0, 1.0 - elements) / clusters;
+  }
+
+  /// out_: what each node sends into cluster links, sent() with its leaves'
+  /// sendScale_ applied (the ratio of their scaled to unscaled area-weighted
+  /// sums). Returns those two sums for node i.
+  std::pair<DVec3, DVec3> pullSent(std::uint32_t i) {
+    const HierarchyNode& n = tree_[i];
+    const DVec3 raw = sent(i);
+    if (n.leaf()) {
+      out_[i] = sendScale_[i] * raw;
+      return {n.area * raw, n.area * out_[i]};
+    }
+    DVec3 rawSum(0.0), scaledSum(0.0);
+    for (std::uint32_t c = 0; c < n.childCount; ++c) {
+      const auto [r, sc] = pullSent(n.children[c]);
+      rawSum += r;
+      scaledSum += sc;
+    }
+    for (int k = 0; k < 3; ++k) out_[i][k] = rawSum[k] > 0.0 ? raw[k] * scaledSum[k] / rawSum[k] : raw[k];
+    return {n.area * raw, n.area * out_[i]};
   }
 
   /// What node j sends per area of its open part: its rays from buried points
@@ -244,7 +319,12 @@ class Solver {
   const HierarchicalOptions& options_;
   double threshold_ = 0.0;
   double floorArea_ = 0.0;
+  double minClusterRadius_ = 0.0;
+  bool capped_ = false;  // refinement stopped at HierarchicalOptions::maxLinks
   std::vector<DVec3> b_, gathered_, total_;
+  std::vector<double> sendScale_;  // per node (normaliseRows)
+  std::vector<DVec3> out_;         // per node (pullSent)
+  double largestRowSum_ = 0.0;
   std::vector<double> open_;  // per node: the open fraction of an element, 1 for clusters
   std::vector<Link> links_;
   std::vector<std::size_t> offsets_;
@@ -327,6 +407,7 @@ bool Solver::iterate(Solution& solution, int pass) {
     gather();
     double change = 0.0, size = 0.0;
     pushPull(tree_.root(), DVec3(0.0), change, size);
+    pullSent(tree_.root());
     ++iteration_;
     solution.residual = size > 0.0 ? std::sqrt(change / size) : 0.0;
     solution.iterations = iteration_;
@@ -359,8 +440,7 @@ Result<HierarchicalSolution> Solver::run() {
         std::vector<Link> old;
         old.swap(links_);
         for (const Link& l : old) {
-          const bool refinable = tree_.splittable(l.receiver) || tree_.splittable(l.source);
-          if (refinable && oracle(l.receiver, l.source) > threshold_)
+          if ((refinable(l.receiver) || refinable(l.source)) && oracle(l.receiver, l.source) > threshold_)
             refine(l.receiver, l.source);
           else
             kept.push_back(l);
@@ -379,6 +459,9 @@ Result<HierarchicalSolution> Solver::run() {
       computeLinks(firstNew);
       out.linkSeconds += since(start);
       sortLinks();
+      normaliseRows();
+      out_.assign(tree_.size(), DVec3(0.0));
+      pullSent(tree_.root());
       largest = std::max(largest, tree_.bytes() + links_.capacity() * sizeof(Link) +
                                       offsets_.capacity() * sizeof(std::size_t) + 3 * b_.size() * sizeof(DVec3));
       b_.resize(tree_.size(), DVec3(0.0));
@@ -415,8 +498,14 @@ Result<HierarchicalSolution> Solver::run() {
     if (options_.openFractions) out.openFraction.push_back(f);
   }
   out.links = links_.size();
+  out.largestRowSum = largestRowSum_;
+  if (capped_)
+    out.warnings.push_back(fmt::format(
+        "hierarchical radiosity: refinement stopped at {} links (the cap); the solution is coarser than "
+        "epsilon {} asks: raise the cap or epsilon, or coarsen the element floor",
+        options_.maxLinks, options_.epsilon));
   out.nodes = tree_.size();
-  for (const Link& l : links_) out.clusterLinks += tree_[l.receiver].cluster() || tree_[l.source].cluster();
+  for (const Link& l : links_) out.clusterLinks += clusterLink(l);
   out.rays = rays_.load();
   out.bytes = largest;
   return out;

@@ -11,13 +11,18 @@
 // split while
 //     max(rho_i) * max(B_j) * Fbound_ij  >  epsilon * Bref
 // and one of its ends can be split; the end with the larger bounding sphere
-// is. Bref is the emitted power spread over the whole area (sum A E / sum A),
+// is. A cluster whose bounding sphere is no larger than the element floor
+// (half the floor's edge, or a thousandth of the scene without a floor) is
+// not opened for a link to another node: it stands for its members, as an
+// element at the floor does (its link to itself still opens). At most
+// `maxLinks` new links are made per pass; past that, refinement stops and
+// the solution carries a warning. Bref is the emitted power spread over the whole area (sum A E / sum A),
 // so epsilon is relative and unitless. Fbound is an upper bound on the
-// unoccluded form factor: min(1, G_j cos_i / (pi d^2)), with d the gap
+// unoccluded form factor: min(1, A_j / A_i, G_j cos_i / (pi d^2)), with d the gap
 // between the two bounding spheres, cos_i bounded over the spheres' spread,
-// and G_j the source's projected area (A_j cos_j for an element, the
-// cluster's per-axis projected areas for a cluster: orientation-aware,
-// as in Sillion). Pairs that face away from each other get no link.
+// and G_j the source's projected area (A_j cos_j for an element, an upper
+// bound from the members' normals for a cluster: Hierarchy::projectedArea).
+// Pairs that face away from each other get no link.
 //
 // A link's K: between two elements, the exact point-to-polygon factor
 // (element_geometry.h) averaged over Gauss points of the receiver; with a
@@ -25,6 +30,13 @@
 // (c_i: the receiver element's cosine, or a receiver cluster's projected area
 // over its area). Both are multiplied by the fraction of `visibilityRays`
 // rays between random points of the two ends that nothing blocks.
+//
+// Energy: a cluster's projected area is estimated from above, so cluster
+// links may send out more than leaves a node. A leaf's row sum (what
+// fraction of its power all links from it and from its ancestors carry) is
+// summed over the links, and every source node's K are scaled by 1 / the
+// largest row sum of the leaves below it, where that is over 1: no leaf
+// sends more than it has, and a closed scene absorbs what it emits.
 //
 // Solve: Jacobi over the links (gather K B at every node), then push-pull
 // (irradiance pushed down to the leaves, B = E + rho H there, area-weighted
@@ -36,6 +48,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/status.h"
 #include "radiosity/form_factors.h"
@@ -51,6 +64,9 @@ struct HierarchicalOptions {
   int passes = 6;           // refine-and-solve passes at most
   int visibilityRays = 16;  // per link; 0 or no visibility: unoccluded
   ElementFloor floor;
+  /// New links per refinement pass at most (12 bytes each): refinement
+  /// stops opening links there, and the solution says so in `warnings`.
+  std::size_t maxLinks = 150'000'000;
   const Visibility* visibility = nullptr;
   std::uint64_t seed = 1;
   SolveOptions solve;
@@ -79,6 +95,10 @@ struct HierarchicalSolution {
   double linkSeconds = 0.0;    // their K and visibility
   double solveSeconds = 0.0;
   std::size_t bytes = 0;       // the hierarchy and the links at their largest
+  /// The largest row sum of a leaf over the links as estimated, before
+  /// they are scaled to send out no more than 1 (hierarchical.cpp, normaliseRows).
+  double largestRowSum = 0.0;
+  std::vector<std::string> warnings;  // e.g. refinement stopped at maxLinks
 };
 
 /// Solves over `roots` (the mesher's elements: each becomes a quadtree root)

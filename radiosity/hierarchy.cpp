@@ -104,7 +104,13 @@ std::uint32_t Hierarchy::buildClusters(std::vector<std::uint32_t>& items, std::s
     c.reflectance = glm::max(c.reflectance, n.reflectance);
     if (n.cluster()) {
       for (int a = 0; a < 6; ++a) c.axisArea[std::size_t(a)] += n.axisArea[std::size_t(a)];
+      c.vectorArea += n.vectorArea;
+      for (int a = 0; a < 6; ++a) c.normalMoment[std::size_t(a)] += n.normalMoment[std::size_t(a)];
     } else {
+      const DVec3& m = n.normal;
+      c.vectorArea += n.area * m;
+      const std::array<double, 6> moment{m.x * m.x, m.y * m.y, m.z * m.z, m.x * m.y, m.x * m.z, m.y * m.z};
+      for (int a = 0; a < 6; ++a) c.normalMoment[std::size_t(a)] += n.area * moment[std::size_t(a)];
       for (int a = 0; a < 3; ++a) {
         c.axisArea[std::size_t(2 * a)] += n.area * std::max(0.0, n.normal[a]);
         c.axisArea[std::size_t(2 * a + 1)] += n.area * std::max(0.0, -n.normal[a]);
@@ -202,7 +208,12 @@ double Hierarchy::projectedArea(std::uint32_t i, const DVec3& d) const {
   if (!n.cluster()) return n.area * std::max(0.0, glm::dot(n.normal, d));
   double sum = 0.0;
   for (int a = 0; a < 3; ++a) sum += std::abs(d[a]) * n.axisArea[std::size_t(d[a] >= 0.0 ? 2 * a : 2 * a + 1)];
-  return sum;
+  const std::array<double, 6>& m = n.normalMoment;
+  const double dMd = m[0] * d.x * d.x + m[1] * d.y * d.y + m[2] * d.z * d.z +
+                     2.0 * (m[3] * d.x * d.y + m[4] * d.x * d.z + m[5] * d.y * d.z);
+  const double twoSided = std::sqrt(std::max(0.0, n.area * dMd));
+  const double moment = 0.5 * (twoSided + glm::dot(n.vectorArea, d));
+  return std::clamp(moment, 0.0, sum);
 }
 
 void Hierarchy::collectLeaves(std::uint32_t i, std::vector<std::uint32_t>& out) const {

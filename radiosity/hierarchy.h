@@ -34,6 +34,10 @@ struct HierarchyNode {
   /// Clusters only: sum over member elements of A_k max(0, +-n_k[axis]), the
   /// projected area the cluster shows along +x, -x, +y, -y, +z, -z.
   std::array<double, 6> axisArea{};
+  /// Clusters only: sum of A_k n_k (the vector area) and the upper triangle
+  /// of sum A_k n_k n_k^T (xx, yy, zz, xy, xz, yz), for projectedArea.
+  DVec3 vectorArea{0.0};
+  std::array<double, 6> normalMoment{};
   DVec3 reflectance{0.0};  // elements: the material's; clusters: the largest of their members'
   DVec3 emission{0.0};     // elements only
   std::array<std::uint32_t, 4> vertices{};  // elements: into Hierarchy::vertices
@@ -80,8 +84,13 @@ class Hierarchy {
   /// A point of node `i` for (u, v, w) in [0, 1)^3: uniform over an element;
   /// in a cluster, a member chosen with probability by area, then uniform on it.
   DVec3 samplePoint(std::uint32_t i, double u, double v, double w, DVec3& normal) const;
-  /// Power-weighted projected area along unit direction d (towards the
-  /// viewer): A max(0, n.d) for an element, sum_axis |d_a| axisArea for a cluster.
+  /// Projected area along unit direction d (towards the viewer): A max(0,
+  /// n.d) for an element; for a cluster an upper bound on sum A_k max(0,
+  /// n_k.d), the least of two: sum_axis |d_a| axisArea (exact for members
+  /// facing along the axes), and (S + V.d) / 2 with V the vector area and
+  /// S = sqrt(A d^T M d) >= sum A_k |n_k.d| (Cauchy-Schwarz; exact for a
+  /// flat cluster, 15 % over A/4 for normals spread evenly, as on a sphere,
+  /// where the per-axis bound is up to 73 % over it).
   double projectedArea(std::uint32_t i, const DVec3& d) const;
 
   /// The leaves in patch order (each root element's leaves in quadtree order)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "radiosity/display.h"
@@ -276,6 +277,81 @@ TEST(Hierarchical, DisplayHasNoCracksAtTJunctionsOfAnyDepth) {
     }
   }
   EXPECT_GE(hanging, 3);
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// The inside of a geodesic sphere of radius 1: an octahedron's faces split
+/// `levels` times into four, the vertices pushed onto the sphere, each
+/// triangle its own patch facing the centre.
+RadiosityMesh insideOfSphere(int levels) {
+  using Tri = std::array<DVec3, 3>;
+  std::vector<Tri> tris;
+  const DVec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  for (const double sx : {1.0, -1.0})
+    for (const double sy : {1.0, -1.0})
+      for (const double sz : {1.0, -1.0}) {
+        Tri t{sx * x, sy * y, sz * z};
+        if (sx * sy * sz < 0) std::swap(t[1], t[2]);  // counter-clockwise seen from outside
+        tris.push_back(t);
+      }
+  for (int l = 0; l < levels; ++l) {
+    std::vector<Tri> finer;
+    for (const Tri& t : tris) {
+      const DVec3 a = glm::normalize(t[0] + t[1]), b = glm::normalize(t[1] + t[2]), c = glm::normalize(t[2] + t[0]);
+      finer.push_back({t[0], a, c});
+      finer.push_back({a, t[1], b});
+      finer.push_back({c, b, t[2]});
+      finer.push_back({a, b, c});
+    }
+    tris.swap(finer);
+  }
+  RadiosityMesh mesh;
+  std::uint32_t object = 0;
+  for (const Tri& t : tris) addPolygonPatch(mesh, {t[0], t[2], t[1]}, 0, object++, {});  // reversed: facing in
+  return mesh;
+}
+
+/// Inside a closed sphere every element sees every other unoccluded, and
+/// much of the transport goes over cluster links between distant groups of
+/// triangles whose normals spread: the links' factors must send out no
+/// more than what leaves a triangle (absorbed = emitted in a closed scene).
+/// The closed form: F_ij = A_j / A for a sphere, so B_i = E_i + rho Ebar / (1 - rho).
+TEST(Hierarchical, ClusterLinksConserveEnergyInsideATessellatedSphere) {
+  const RadiosityMesh roots = insideOfSphere(4);
+  ASSERT_EQ(roots.size(), 2048u);
+  for (const Element& e : roots.elements) ASSERT_LT(glm::dot(e.normal, e.centroid), 0.0);
+  const double rho = 0.8;
+  RadiositySystem system = test::uniformSystem(roots, rho, 0.0);
+  double area = 0.0, power = 0.0;
+  for (std::size_t e = 0; e < roots.size(); ++e) {
+    if (roots.elements[e].centroid.z > 0.8) system.emission[e] = DVec3(1.0);
+    area += roots.elements[e].area;
+    power += roots.elements[e].area * system.emission[e].x;
+  }
+  HierarchicalOptions o = options(0.0, 0.005);
+  o.floor.maxDepth = 0;  // the triangles stay whole: clusters carry the transport between distant ones
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, o);
+  ASSERT_TRUE(h.ok());
+  ASSERT_TRUE(h->solution.converged);
+  EXPECT_GT(h->clusterLinks, h->links / 5) << h->links << " links";
+  // The estimates overstate, so the row sums had to be brought down to 1.
+  EXPECT_GT(h->largestRowSum, 1.0);
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+  const double reflected = rho * (power / area) / (1.0 - rho);
+  double worst = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e)
+    worst = std::max(worst, std::abs(h->solution.radiosity[e].x - h->system.emission[e].x - reflected) / reflected);
+  EXPECT_LT(worst, 0.03);
 }
 
 }  // namespace
