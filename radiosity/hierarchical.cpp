@@ -428,6 +428,7 @@ Result<HierarchicalSolution> Solver::run() {
   bool solved = false;
   if (tree_.root() != kNoNode && threshold_ > 0.0) {
     for (int pass = 1; pass <= std::max(1, options_.passes); ++pass) {
+      if (capped_) break;  // refining again would only hit the cap again
       auto start = std::chrono::steady_clock::now();
       status(fmt::format("pass {}: refining, {} links", pass, links_.size()));
       std::size_t firstNew = 0;

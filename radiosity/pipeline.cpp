@@ -344,6 +344,7 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   status.finish();
   if (!solved) return solved.error();
   HierarchicalSolution& s = solved.value();
+  for (const std::string& warning : s.warnings) diagnostics.warn("hierarchical_links", warning);
   stats.set("solver.seconds", since(start));
   stats.set("solver.name", std::string(settingName(settings.solver)));
   stats.set("solver.storage", std::string("hierarchical"));

@@ -356,3 +356,27 @@ TEST(Hierarchical, ClusterLinksConserveEnergyInsideATessellatedSphere) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// Refinement that would pass the link cap stops there and says so; the
+/// coarser links still solve.
+TEST(Hierarchical, LinkCapStopsRefinementWithAWarning) {
+  const RadiosityMesh roots = test::closedCube(1);
+  const RadiositySystem system = cubeWithLight(roots, 0.5);
+  HierarchicalOptions o = options(1.0 / 16);
+  const Result<HierarchicalSolution> free = solveHierarchical(roots, system, o);
+  ASSERT_TRUE(free.ok());
+  EXPECT_TRUE(free->warnings.empty());
+  o.maxLinks = 200;
+  const Result<HierarchicalSolution> capped = solveHierarchical(roots, system, o);
+  ASSERT_TRUE(capped.ok());
+  EXPECT_TRUE(capped->solution.converged);
+  ASSERT_EQ(capped->warnings.size(), 1u);
+  EXPECT_NE(capped->warnings[0].find("200 links"), std::string::npos) << capped->warnings[0];
+  EXPECT_LT(capped->links, free->links);
+}
+
+}  // namespace
+}  // namespace penumbra
