@@ -291,15 +291,7 @@ class Solver {
     for (std::uint32_t i = std::uint32_t(from); i < tree_.size(); ++i) {
       const HierarchyNode& n = tree_[i];
       if (n.cluster()) continue;
-      Element e;
-      e.vertices = n.vertices;
-      e.vertexCount = n.vertexCount;
-      e.patch = n.patch;
-      e.material = n.material;
-      e.area = n.area;
-      e.centroid = n.centroid;
-      e.normal = n.normal;
-      mesh.elements.push_back(e);
+      mesh.elements.push_back(n.asElement());
       nodes.push_back(i);
     }
     const std::vector<double> f = options_.openFractions(mesh);

@@ -241,15 +241,7 @@ RadiosityMesh Hierarchy::leafMesh(const RadiosityMesh& roots, std::vector<std::u
   mesh.elements.reserve(leafNode.size());
   for (const std::uint32_t i : leafNode) {
     const HierarchyNode& n = nodes_[i];
-    Element e;
-    e.vertices = n.vertices;
-    e.vertexCount = n.vertexCount;
-    e.patch = n.patch;
-    e.material = n.material;
-    e.area = n.area;
-    e.centroid = n.centroid;
-    e.normal = n.normal;
-    mesh.elements.push_back(e);
+    mesh.elements.push_back(n.asElement());
   }
   return mesh;
 }

@@ -52,6 +52,18 @@ struct HierarchyNode {
 
   bool cluster() const { return vertexCount == 0; }
   bool leaf() const { return childCount == 0; }
+  /// The mesh element this (element) node is, its vertices indexing Hierarchy::vertices.
+  Element asElement() const {
+    Element e;
+    e.vertices = vertices;
+    e.vertexCount = vertexCount;
+    e.patch = patch;
+    e.material = material;
+    e.area = area;
+    e.centroid = centroid;
+    e.normal = normal;
+    return e;
+  }
 };
 
 /// How small refinement may make an element: it is split only while larger
