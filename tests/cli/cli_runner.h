@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <sys/wait.h>
@@ -45,6 +47,14 @@ class TempDir {
 };
 
 inline std::string sourcePath(const std::string& relative) { return std::string(PENUMBRA_SOURCE_DIR) + "/" + relative; }
+
+/// A file's bytes, for comparing outputs bit for bit ("" when it cannot be read).
+inline std::string readBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 /// The program started in the background, its output going to `log`, for
 /// tests that signal it while it works. Returns the child's pid.

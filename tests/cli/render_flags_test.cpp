@@ -19,13 +19,6 @@ namespace {
 
 const std::string kCornell = sourcePath("scenes/cornell-box.json");
 
-std::string readBytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::size_t filesIn(const std::filesystem::path& dir) {
   return std::size_t(std::distance(std::filesystem::directory_iterator(dir), {}));
 }
