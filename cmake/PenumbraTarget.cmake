@@ -53,7 +53,11 @@ endif()
 # Host code only: nvcc knows no -fsanitize, and device code cannot be
 # instrumented, so the .cu files are built without it (their host code too).
 if(PENUMBRA_SANITIZE)
+  # GCC's -Wmaybe-uninitialized reasons over the sanitizers' added code paths
+  # and then flags members that every path sets (MediaStack::media_ behind
+  # count_); the normal build keeps the warning, as errors in CI.
   add_compile_options(
-    "$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>")
+    "$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>"
+    "$<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>")
   add_link_options(-fsanitize=address,undefined)
 endif()
