@@ -43,6 +43,13 @@ function(penumbra_warnings target)
     $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<BOOL:${PENUMBRA_WERROR}>>:-Werror=all-warnings>)
 endfunction()
 
+# __FILE__ names a file as the repository does ("cuda/smoke.cu"): messages
+# point a reader at the source, and the installed binaries carry no path of
+# the machine that built them (tests/package/run.sh checks).
+add_compile_options(
+  "$<$<COMPILE_LANGUAGE:CXX>:-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=>"
+  "$<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=>")
+
 if(PENUMBRA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "PENUMBRA_FUZZ needs clang (libFuzzer); tools/fuzz.sh configures clang-14")

@@ -9,8 +9,8 @@ namespace penumbra::cuda {
 
 namespace {
 
-/// __FILE__ is absolute in out-of-tree builds; "cuda/smoke.cu" is what a
-/// reader of the message can open.
+/// The build maps __FILE__ to the repository's path ("cuda/smoke.cu"), but a
+/// compiler launcher may hand the compiler relative paths ("../cuda/smoke.cu").
 std::string_view repositoryPath(std::string_view file) {
   const std::size_t at = file.rfind("/cuda/");
   return at == std::string_view::npos ? file : file.substr(at + 1);

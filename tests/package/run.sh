@@ -14,7 +14,16 @@ trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/staged" >/dev/null
 mv "$work/staged" "$work/prefix"
 prefix=$work/prefix
-if grep -rlF -e "$build" -e "$source" "$prefix"; then
+# Debug information names the sources by design (a debugger opens them from
+# there); what the package reads or prints at run time must not.
+leaks=()
+while IFS= read -r file; do
+  probe=$file
+  if objcopy --strip-debug "$file" "$work/stripped" 2>/dev/null; then probe=$work/stripped; fi
+  if grep -qF -e "$build" -e "$source" "$probe"; then leaks+=("$file"); fi
+done < <(grep -rlF -e "$build" -e "$source" "$prefix" || true)
+if ((${#leaks[@]})); then
+  printf '%s\n' "${leaks[@]}" >&2
   echo "package: the files above name the build or source tree; the package must be relocatable" >&2
   exit 1
 fi
