@@ -14,11 +14,13 @@ Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFacto
   Solution solution;
   const std::size_t n = system.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  detail::SolveClock clock;
+  detail::SolveClock clock(options);
+  std::vector<DVec3> current, gathered;
+  const Result<int> first = detail::beginAt(system, options, solution, current);
+  if (!first) return first.error();
   detail::ChannelVectors b(n);
-  b.assign(system.emission);
-  std::vector<DVec3> current(system.emission), gathered;
-  for (int k = 0;; ++k) {
+  b.assign(current);
+  for (int k = first.value();; ++k) {
     detail::gather(f, b, gathered);
     solution.residual = detail::residualNorm(system, gathered, current) / detail::norm(current);
     solution.iterations = k;
@@ -38,6 +40,7 @@ Result<Solution> solveGaussSeidel(const RadiositySystem& system, const FormFacto
       for (int c = 0; c < 3; ++c) b.c[c][i] = updated[c];
       current[i] = updated;
     }
+    detail::reportState(options, clock, k + 1, current, {}, solution);
   }
   solution.radiosity = std::move(current);
   detail::finish(solution, options, "gauss-seidel");

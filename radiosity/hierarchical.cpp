@@ -45,7 +45,10 @@ double since(std::chrono::steady_clock::time_point start) {
 class Solver {
  public:
   Solver(const RadiosityMesh& roots, const RadiositySystem& system, const HierarchicalOptions& options)
-      : roots_(roots), tree_(roots, system, options.floor), options_(options) {
+      : roots_(roots),
+        tree_(roots, system, options.floor),
+        options_(options),
+        clock_(options.start ? options.start->seconds : 0.0) {
     double emitted = 0.0, area = 0.0;
     for (std::size_t i = 0; i < system.size(); ++i) {
       emitted += system.area[i] * maxChannel(system.emission[i]);
@@ -306,6 +309,25 @@ class Solver {
     if (options_.onStatus) options_.onStatus(text);
   }
 
+  /// Passes this iteration's state to HierarchicalOptions::onState.
+  void keepState(const Solution& solution, bool passDone) {
+    if (!options_.onState) return;
+    state_.passes.back() = b_;
+    state_.lastPassDone = passDone;
+    state_.shape = shape_;
+    state_.irradiance = total_;
+    state_.iteration = iteration_;
+    state_.seconds = solution.reports.back().seconds;
+    state_.reports.push_back(solution.reports.back());
+    options_.onState(state_);
+  }
+
+  /// Continuing a stopped solve (HierarchicalOptions::start): pass `pass`'s
+  /// links are rebuilt; it takes the B its iterations ended with. True when
+  /// the pass needs no more iterations; an Error where the rebuilt hierarchy
+  /// is not the one the state was taken on.
+  Result<bool> replay(int pass, Solution& solution);
+
   const RadiosityMesh& roots_;
   Hierarchy tree_;
   const HierarchicalOptions& options_;
@@ -322,8 +344,37 @@ class Solver {
   std::vector<std::size_t> offsets_;
   std::atomic<std::uint64_t> rays_{0};
   int iteration_ = 0;
+  std::uint64_t shape_ = 0;  // HierarchicalState::shape
+  HierarchicalState state_;  // with HierarchicalOptions::onState
   detail::SolveClock clock_;
 };
+
+Result<bool> Solver::replay(int pass, Solution& solution) {
+  const HierarchicalState& from = *options_.start;
+  const std::vector<DVec3>& b = from.passes[std::size_t(pass - 1)];
+  const bool last = std::size_t(pass) == from.passes.size();
+  if (b.size() != tree_.size() || (last && (shape_ != from.shape || from.irradiance.size() != tree_.size())))
+    return Error{fmt::format("the hierarchy rebuilt for pass {} ({} nodes, {} links) is not the one the solve to "
+                             "continue had; solve again without --resume",
+                             pass, tree_.size(), links_.size())};
+  b_ = b;
+  pullSent(tree_.root());
+  if (options_.onState) state_.passes.back() = b_;
+  if (!last) return true;
+  total_ = from.irradiance;
+  iteration_ = from.iteration;
+  solution.reports = from.reports;
+  solution.iterations = iteration_;
+  solution.residual = from.reports.empty() ? 0.0 : from.reports.back().residual;
+  if (options_.onState) {
+    state_.reports = from.reports;
+    state_.irradiance = total_;
+    state_.iteration = iteration_;
+    state_.lastPassDone = from.lastPassDone;
+    state_.shape = shape_;
+  }
+  return from.lastPassDone;
+}
 
 float Solver::linkFactor(const Link& link, std::uint64_t& rays) const {
   const std::uint32_t i = link.receiver, j = link.source;
@@ -407,6 +458,7 @@ bool Solver::iterate(Solution& solution, int pass) {
                    {iteration_, solution.residual, std::numeric_limits<double>::quiet_NaN(), clock_.seconds()});
     status(fmt::format("pass {}, {} links, iteration {}, residual {:.2e} -> {:.0e}", pass, links_.size(), iteration_,
                        solution.residual, o.tolerance));
+    keepState(solution, solution.residual < o.tolerance);
     if (solution.residual < o.tolerance) return true;
     if (detail::stopRequested(o, solution)) return false;
     if (it + 1 >= o.maxIterations) return false;
@@ -459,10 +511,20 @@ Result<HierarchicalSolution> Solver::run() {
                                       offsets_.capacity() * sizeof(std::size_t) + 3 * b_.size() * sizeof(DVec3));
       b_.resize(tree_.size(), DVec3(0.0));
       total_.assign(tree_.size(), DVec3(0.0));
+      shape_ = mix(mix(shape_ ^ tree_.size()) ^ links_.size());
+      if (options_.onState) state_.passes.emplace_back();
+      out.passes = pass;
+      if (options_.start && std::size_t(pass) <= options_.start->passes.size()) {
+        const Result<bool> done = replay(pass, solution);
+        if (!done) return done.error();
+        if (done.value()) {
+          solved = true;
+          continue;
+        }
+      }
       start = std::chrono::steady_clock::now();
       solved = iterate(solution, pass);
       out.solveSeconds += since(start);
-      out.passes = pass;
       if (!solved) break;
     }
   } else {
@@ -501,6 +563,7 @@ Result<HierarchicalSolution> Solver::run() {
   for (const Link& l : links_) out.clusterLinks += clusterLink(l);
   out.rays = rays_.load();
   out.bytes = largest;
+  if (options_.onState) out.state = std::move(state_);
   return out;
 }
 

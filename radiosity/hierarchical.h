@@ -47,6 +47,7 @@
 // iterations of all passes in order.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,25 @@
 #include "radiosity/system.h"
 
 namespace penumbra {
+
+/// Where a hierarchical solve stands, to continue it (radiosity/checkpoint.h).
+/// The links are not kept: refinement and every K depend only on the roots,
+/// the options and B of every node when each pass refines, so a continued
+/// solve rebuilds each pass's links from the B the pass before it ended with
+/// (without iterating it again) and checks the rebuilt hierarchy's shape.
+struct HierarchicalState {
+  /// B per node after each pass's iterations; the last entry is where the
+  /// last pass stands (finished when `lastPassDone`).
+  std::vector<std::vector<DVec3>> passes;
+  bool lastPassDone = false;
+  /// A hash of the node and link counts of every pass so far.
+  std::uint64_t shape = 0;
+  /// What every node gathered in the last iteration (the leaves' irradiance).
+  std::vector<DVec3> irradiance;
+  int iteration = 0;  // the iterations of all passes so far
+  double seconds = 0.0;
+  std::vector<IterationReport> reports;
+};
 
 struct HierarchicalOptions {
   double epsilon = 0.005;   // the BF oracle's tolerance, relative to Bref
@@ -76,6 +96,12 @@ struct HierarchicalOptions {
   /// E + (B - E) / f from its open part, since its rays from buried points are
   /// blocked already, and the leaves' B and areas are given for the open part.
   std::function<std::vector<double>(const RadiosityMesh&)> openFractions;
+  /// Continue from here instead of B = E; a rebuilt hierarchy of another
+  /// shape is an Error.
+  const HierarchicalState* start = nullptr;
+  /// Called after every iteration with the state (checkpoints are taken
+  /// there); set, the solution carries the final state too.
+  std::function<void(const HierarchicalState&)> onState;
   /// Told what refinement is doing ("pass 2: refining, 15234 links"), from the calling thread.
   std::function<void(const std::string&)> onStatus;
 };
@@ -99,6 +125,8 @@ struct HierarchicalSolution {
   /// they are scaled to send out no more than 1 (hierarchical.cpp, normaliseRows).
   double largestRowSum = 0.0;
   std::vector<std::string> warnings;  // e.g. refinement stopped at maxLinks
+  /// The state it ended in, when HierarchicalOptions::onState is set.
+  std::optional<HierarchicalState> state;
 };
 
 /// Solves over `roots` (the mesher's elements: each becomes a quadtree root)

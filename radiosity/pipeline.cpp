@@ -101,6 +101,18 @@ Status checkOptions(const RadiosityOptions& options) {
     return Error{"unknown device '" + options.device + "'; use cpu or cuda"};
   if (options.device == "cuda")
     if (Status s = checkGpuSolve(options.settings.solver, options.gpu); !s) return s;
+  if (options.start || options.onState) {
+    const char* what = options.start ? "continuing a solve (--resume)" : "checkpoints during the solve";
+    if (options.settings.solver == SolverKind::Hierarchical)
+      return Error{fmt::format("{} of --solver hierarchical takes RadiosityOptions::hierarchicalStart and "
+                               "onHierarchicalState",
+                               what)};
+    if (options.device != "cpu") return Error{fmt::format("{} is a CPU feature for now; use --device cpu", what)};
+    if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
+      return Error{fmt::format("{} is not available with adaptive subdivision yet (radiosity.adaptive_threshold "
+                               "above 0): each pass solves on a new mesh",
+                               what)};
+  }
   if (options.settings.solver == SolverKind::Hierarchical) {
     if (options.keepMatrix)
       return Error{"--solver hierarchical builds no form-factor matrix, which --matrix and the hybrid integrator "
@@ -206,6 +218,8 @@ SolveOptions reportingTo(const RadiosityOptions& options, StatusLine& status, bo
   solve.tolerance = options.settings.tolerance;
   solve.maxIterations = options.settings.maxIterations;
   solve.cancel = options.cancel;
+  solve.start = options.start;
+  solve.onState = options.onState;
   solve.onIteration = [&options, &status, tolerance = options.settings.tolerance,
                        residualIsBound](const IterationReport& report) {
     if (options.onIteration) options.onIteration(report);
@@ -333,6 +347,8 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   h.seed = options.seed;
   h.solve = reportingTo(options, status, false);
   h.onStatus = [&status](const std::string& text) { status.update(text); };
+  h.start = options.hierarchicalStart;
+  h.onState = options.onHierarchicalState;
   if (options.restrictToOpenArea) {
     const EmbreeVisibility& tracer = *visibility.value();
     h.openFractions = [&tracer, seed = options.seed](const RadiosityMesh& mesh) {
@@ -378,6 +394,7 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   result.mesh = std::move(s.mesh);
   result.system = std::move(s.system);
   result.solution = std::move(s.solution);
+  result.hierarchicalState = std::move(s.state);
   recordSolution(options, result);
   stats.set("device", options.device);
   return result;
@@ -418,6 +435,12 @@ Result<RadiosityResult> solveRadiosity(const Scene& scene, const RadiosityOption
   RadiosityResult result;
   Stats& stats = result.stats;
   if (Status s = meshScene(scene, options, diagnostics, result); !s) return s.error();
+  // Before the form factors, which take the time: the identity of a checkpoint
+  // pins the scene file, not the meshes and files it includes.
+  if (options.start && options.start->radiosity.size() != result.mesh.size())
+    return Error{fmt::format("the solve to continue has {} elements, but the scene meshes into {}: a file it "
+                             "includes has changed since the checkpoint; solve again without --resume",
+                             options.start->radiosity.size(), result.mesh.size())};
   // Before the open-area strata and the BVH: a dense F that cannot fit is
   // known from n alone, and on a large mesh those take a minute.
   const Result<Storage> storage = chooseStorage(result.mesh.size(), options);

@@ -15,6 +15,7 @@
 #include "engine/status.h"
 #include "radiosity/form_factors.h"
 #include "radiosity/gpu_options.h"
+#include "radiosity/hierarchical.h"
 #include "radiosity/mesher.h"
 #include "radiosity/solver.h"
 #include "radiosity/system.h"
@@ -37,6 +38,16 @@ struct RadiosityOptions {
   /// result holds that iterate (solution.cancelled). The form factors are
   /// finished first; the GPU Jacobi solve does not look at it.
   const CancelToken* cancel = nullptr;
+  /// Continue a stopped solve from this iterate (radiosity/checkpoint.h)
+  /// instead of B = E; the mesh and F are made again. CPU jacobi,
+  /// gauss-seidel and southwell without adaptive subdivision only.
+  const SolveStart* start = nullptr;
+  /// Called with every new iterate (SolveOptions::onState); the same solves only.
+  std::function<void(const SolveStateView&)> onState;
+  /// The same two for --solver hierarchical (radiosity/hierarchical.h,
+  /// HierarchicalState); the others ignore them.
+  const HierarchicalState* hierarchicalStart = nullptr;
+  std::function<void(const HierarchicalState&)> onHierarchicalState;
   /// Progress on stderr while it is a terminal: the open-area and form-factor
   /// bars (rows done, rate, time left) and the solve's status line (iteration,
   /// residual against the tolerance). Off for library callers unless asked.
@@ -61,6 +72,8 @@ struct RadiosityResult {
   std::optional<FormFactorChecks> checks;       // absent on the on-demand path
   Solution solution;
   Stats stats;
+  /// --solver hierarchical with onHierarchicalState: the state it ended in.
+  std::optional<HierarchicalState> hierarchicalState;
 };
 
 /// Runs everything; settings outside their limits, a matrix too large for the

@@ -75,6 +75,38 @@ void finish(Solution& solution, const SolveOptions& options, const std::string& 
   spdlog::warn("{}", solution.warning);
 }
 
+Result<int> beginAt(const RadiositySystem& system, const SolveOptions& options, Solution& solution,
+                    std::vector<DVec3>& b, std::vector<DVec3>* unshot) {
+  const std::size_t n = system.size();
+  const SolveStart* start = options.start;
+  if (!start) {
+    b = system.emission;
+    if (unshot) *unshot = system.emission;
+    return 0;
+  }
+  if (start->radiosity.size() != n)
+    return Error{fmt::format("the iterate to continue from has {} elements; this system has {}",
+                             start->radiosity.size(), n)};
+  if (unshot && start->unshot.size() != n)
+    return Error{fmt::format("progressive refinement continues from B and the unshot radiosity; the iterate to "
+                             "continue from has {} unshot values for {} elements",
+                             start->unshot.size(), n)};
+  if (start->iteration < 0) return Error{"the iterate to continue from has a negative iteration number"};
+  b = start->radiosity;
+  if (unshot) *unshot = start->unshot;
+  solution.reports = start->reports;
+  return start->iteration;
+}
+
+void reportState(const SolveOptions& options, const SolveClock& clock, int iteration, std::span<const DVec3> b,
+                 std::span<const DVec3> unshot, const Solution& solution) {
+  if (!options.onState) return;
+  // The rows before this iterate's: continuing measures its residual again.
+  std::span<const IterationReport> earlier(solution.reports);
+  while (!earlier.empty() && earlier.back().iteration >= iteration) earlier = earlier.first(earlier.size() - 1);
+  options.onState({iteration, clock.seconds(), b, unshot, earlier});
+}
+
 std::optional<Result<Solution>> refusedOrTrivial(const RadiositySystem& system, const FormFactorMatrix* dense,
                                                  const SolveOptions& options) {
   if (dense)
@@ -181,6 +213,14 @@ double relativeResidual(const RadiositySystem& system, const FormFactorMatrix& f
   const double size = detail::norm(b);
   if (size == 0.0) return r == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
   return r / size;
+}
+
+SolveStateView stateOf(const Solution& solution) {
+  std::span<const IterationReport> earlier(solution.reports);
+  const double seconds = earlier.empty() ? 0.0 : earlier.back().seconds;
+  while (!earlier.empty() && earlier.back().iteration >= solution.iterations)
+    earlier = earlier.first(earlier.size() - 1);
+  return {solution.iterations, seconds, solution.radiosity, solution.unshot, earlier};
 }
 
 std::vector<DVec3> displayRadiosity(const RadiositySystem& system, const Solution& solution) {

@@ -40,6 +40,34 @@ struct IterationReport {
   double seconds;  // since the solve began
 };
 
+/// Where a solve stands after an iteration: what continuing it needs
+/// (radiosity/checkpoint.h keeps it in a file). A view of the solver's own
+/// vectors, valid during the call it is passed to.
+struct SolveStateView {
+  /// The iterate's number; a solve continued from it measures its residual
+  /// again and goes on from there.
+  int iteration = 0;
+  double seconds = 0.0;  // of solving so far, over every run that led here
+  std::span<const DVec3> radiosity;
+  std::span<const DVec3> unshot;             // southwell's dB; empty for the other solvers
+  std::span<const IterationReport> reports;  // the rows before `iteration`
+};
+
+/// An iterate to begin from instead of B = E (and, for southwell, unshot = E):
+/// a solve stopped at iteration k continues from its B_k, numbering on from k
+/// and keeping the earlier report rows. Jacobi and Gauss-Seidel then make the
+/// same iterates, bit for bit, and stop at the same iteration as a solve that
+/// was never stopped; southwell stopped between shots reaches the same
+/// solution within the tolerance in a different number of shots.
+struct SolveStart {
+  int iteration = 0;
+  double seconds = 0.0;
+  std::vector<DVec3> radiosity;
+  std::vector<DVec3> unshot;
+  std::vector<IterationReport> reports;
+  SolveStateView view() const { return {iteration, seconds, radiosity, unshot, reports}; }
+};
+
 struct SolveOptions {
   double tolerance = 1e-4;
   int maxIterations = 1000;
@@ -48,6 +76,11 @@ struct SolveOptions {
   /// Looked at after every iteration: once requested, the solve returns the
   /// iterate it has (the one whose residual was last measured), marked cancelled.
   const CancelToken* cancel = nullptr;
+  /// Begin here instead of from the emission; its sizes must be the system's.
+  const SolveStart* start = nullptr;
+  /// Called with every new iterate, before its residual is measured: where
+  /// periodic checkpoints are taken. Not called by the GPU and hierarchical solves.
+  std::function<void(const SolveStateView&)> onState;
 };
 
 struct Solution {
@@ -62,7 +95,11 @@ struct Solution {
   bool cancelled = false;        // stopped by SolveOptions::cancel
   std::string warning;           // set when the iteration limit or a cancellation stopped the solve
   std::vector<IterationReport> reports;
+  std::vector<DVec3> unshot;     // southwell's dB at the end; empty for the other solvers
 };
+
+/// What continuing `solution` needs: its last iterate (the one returned).
+SolveStateView stateOf(const Solution& solution);
 
 /// Column i of F on request (F_ji for every j: what each element gathers of
 /// i's radiosity), the coefficients progressive refinement shoots with.

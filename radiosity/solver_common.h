@@ -29,13 +29,30 @@ double norm(std::span<const DVec3> v);
 /// ||E + rho G - B|| with G = F B already gathered.
 double residualNorm(const RadiositySystem& s, std::span<const DVec3> gathered, std::span<const DVec3> b);
 
+/// Seconds of solving, counted on from a continued solve's.
 class SolveClock {
  public:
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  SolveClock() = default;
+  explicit SolveClock(const SolveOptions& options) : before_(options.start ? options.start->seconds : 0.0) {}
+  explicit SolveClock(double before) : before_(before) {}
+  double seconds() const {
+    return before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
 
  private:
+  double before_ = 0.0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
+
+/// The first iterate: options.start's (its report rows copied into
+/// `solution`), or B = E and unshot = E; the iteration it has. An Error when
+/// the start's sizes are not the system's, or `unshot` is asked for and the
+/// start has none.
+Result<int> beginAt(const RadiositySystem& system, const SolveOptions& options, Solution& solution,
+                    std::vector<DVec3>& b, std::vector<DVec3>* unshot = nullptr);
+/// Passes the state after `iteration` to options.onState.
+void reportState(const SolveOptions& options, const SolveClock& clock, int iteration, std::span<const DVec3> b,
+                 std::span<const DVec3> unshot, const Solution& solution);
 
 /// Records a report row and passes it to the caller's callback.
 void record(Solution& solution, const SolveOptions& options, const IterationReport& report);

@@ -29,8 +29,10 @@ Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns
   if (auto early = detail::refusedOrTrivial(system, dense, options)) return std::move(*early);
   Solution solution;
   const std::size_t n = system.size();
-  detail::SolveClock clock;
-  std::vector<DVec3> b(system.emission), unshot(system.emission), gathered;
+  detail::SolveClock clock(options);
+  std::vector<DVec3> b, unshot, gathered;
+  const Result<int> first = detail::beginAt(system, options, solution, b, &unshot);
+  if (!first) return first.error();
   std::vector<double> column(n);
   detail::ChannelVectors channels(n);
 
@@ -46,7 +48,7 @@ Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns
   const DVec3 interreflection = 1.0 / glm::max(DVec3(1.0) - averageReflectance, DVec3(1e-12));
   solution.residualIsBound = dense == nullptr;
 
-  for (int k = 0;; ++k) {
+  for (int k = first.value();; ++k) {
     double unshotPower = 0.0;
     DVec3 unshotArea(0.0), largest(0.0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -90,8 +92,10 @@ Result<Solution> solveSouthwell(const RadiositySystem& system, FormFactorColumns
         unshot[j] += received;
       }
     }
+    detail::reportState(options, clock, k + 1, b, unshot, solution);
   }
   solution.radiosity = std::move(b);
+  solution.unshot = std::move(unshot);
   detail::finish(solution, options, "southwell");
   return solution;
 }
