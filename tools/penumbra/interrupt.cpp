@@ -37,6 +37,8 @@ InterruptScope::~InterruptScope() {
 
 const CancelToken& InterruptScope::token() const { return interrupted; }
 
+void InterruptScope::requestStop() const { interrupted.request(); }
+
 int InterruptScope::signalReceived() { return int(received); }
 
 }  // namespace penumbra::cli

@@ -14,6 +14,9 @@ class InterruptScope {
   InterruptScope& operator=(const InterruptScope&) = delete;
 
   const CancelToken& token() const;
+  /// Asks the work to stop as a signal would, for a reason of the caller's
+  /// (a time limit); signalReceived() stays 0.
+  void requestStop() const;
   /// Which signal asked, for the message; 0 when none did.
   static int signalReceived();
 };
