@@ -4,19 +4,18 @@
 // partial image so that `penumbra render --resume` continues it to the image
 // an uninterrupted render makes, bit for bit.
 //
-// The file: a text header ("penumbra render checkpoint", "version N", the
-// render's identity as "identity KEY VALUE" lines, the window, samples per
-// pixel, AOVs, tile count and payload size, then "end"), the payload (per
-// tile its rectangle, samples done, rejected samples and each sum array as
-// raw little-endian bytes: doubles, and floats for depth), and last a 64-bit
-// FNV-1a of everything before it, so that a truncated or altered file is
-// refused rather than continued.
+// The file is engine/checkpoint_file.h's container of kind "render": the
+// render's identity, header fields "window", "spp", "aovs" and "tiles", and
+// the payload (per tile its rectangle, samples done, rejected samples and
+// each sum array as a byte count and raw little-endian bytes: doubles, and
+// floats for depth), checksummed.
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "engine/checkpoint_file.h"
 #include "engine/scene.h"
 #include "engine/status.h"
 #include "raytrace/renderer.h"
@@ -28,7 +27,7 @@ inline constexpr std::uint32_t kCheckpointVersion = 1;
 
 /// (name, value) pairs, in a fixed order, that must be the same for a
 /// render to continue another.
-using RenderIdentity = std::vector<std::pair<std::string, std::string>>;
+using RenderIdentity = CheckpointIdentity;
 
 struct RenderCheckpoint {
   RenderIdentity identity;

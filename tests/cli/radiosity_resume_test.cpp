@@ -227,11 +227,13 @@ TEST(RadiosityResume, ASolveKilledAtRandomMomentsLeavesItsOutputOldOrWholeAndIts
   const std::string reference = readBytes(out);
   ASSERT_FALSE(fs::exists(checkpoint)) << "a finished solve leaves no checkpoint";
 
-  const unsigned seed = 2026;
+  // Seeded, so that a failure can be repeated; PENUMBRA_TEST_KILL_SEED tries other moments.
+  const char* seedText = std::getenv("PENUMBRA_TEST_KILL_SEED");
+  const unsigned seed = seedText ? unsigned(std::strtoul(seedText, nullptr, 10)) : 2026u;
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> moment(0.0, seconds);
   const std::string oldOutput = "an older patches file\n";
-  int withCheckpoint = 0;
+  int withCheckpoint = 0, afterTheOutput = 0;
   for (int trial = 0; trial < 8; ++trial) {
     std::ofstream(out, std::ios::binary) << oldOutput;
     fs::remove(checkpoint);
@@ -244,6 +246,7 @@ TEST(RadiosityResume, ASolveKilledAtRandomMomentsLeavesItsOutputOldOrWholeAndIts
                              std::to_string(seed) + ", trial " + std::to_string(trial) + ")";
     const std::string output = readBytes(out);
     EXPECT_TRUE(output == oldOutput || output == reference) << what << ": a truncated or mixed output";
+    if (output == reference) ++afterTheOutput;
     if (!fs::exists(checkpoint)) continue;
     ++withCheckpoint;
     // Loadable, and continued to the uninterrupted solve's bytes.
@@ -252,6 +255,7 @@ TEST(RadiosityResume, ASolveKilledAtRandomMomentsLeavesItsOutputOldOrWholeAndIts
     EXPECT_EQ(readBytes(out), reference) << what;
   }
   RecordProperty("kills_that_left_a_checkpoint", withCheckpoint);
+  RecordProperty("kills_after_the_output", afterTheOutput);
 }
 
 }  // namespace

@@ -185,12 +185,13 @@ TEST(RenderResume, ARenderKilledAtRandomMomentsLeavesEachOutputOldOrWhole) {
   ASSERT_EQ(whole, 130) << readBytes(dir / "log.txt");
   const std::size_t imageBytes = readBytes(out).size(), checkpointBytes = readBytes(checkpoint).size();
 
-  std::random_device device;
-  const unsigned seed = device();
+  // Seeded, so that a failure can be repeated; PENUMBRA_TEST_KILL_SEED tries other moments.
+  const char* seedText = std::getenv("PENUMBRA_TEST_KILL_SEED");
+  const unsigned seed = seedText ? unsigned(std::strtoul(seedText, nullptr, 10)) : 2026u;
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> moment(0.0, seconds);
   int killedBeforeTheImage = 0, killedBetween = 0, killedAfter = 0;
-  for (int trial = 0; trial < 5; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     writeBytes(out, oldImage);
     writeBytes(checkpoint, oldCheckpoint);
     const double at = moment(random);
