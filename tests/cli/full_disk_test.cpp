@@ -73,6 +73,15 @@ TEST(FullDisk, ACsvOrACheckpointThatDoesNotFitKeepsThePreviousOne) {
   EXPECT_EQ(linesWith(r.output, "cannot write '" + checkpoint.string() + "': File too large"), 1) << r.output;
   EXPECT_EQ(readBytes(checkpoint), "the previous checkpoint");
   EXPECT_NE(readBytes(report).find("iteration,residual"), std::string::npos);
+
+  // A periodic checkpoint that does not fit: one warning, and the solve goes on to its outputs.
+  fs::remove(checkpoint);
+  r = runWithFileSizeLimit(2, solve + " --report " + report.string() + " --checkpoint-every 0.000001");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(linesWith(r.output, "cannot write '" + checkpoint.string() + "': File too large (the solve goes on)"), 1)
+      << r.output;
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_GT(linesWith(readBytes(report), "\n"), 3);
 }
 
 }  // namespace

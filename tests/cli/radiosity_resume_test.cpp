@@ -212,6 +212,55 @@ TEST(RadiosityResume, AnotherSceneOrOtherSettingsAreRefusedNamingWhatDiffers) {
   EXPECT_NE(r.output.find("beside the first output"), std::string::npos) << r.output;
 }
 
+/// The Cornell box closed by a front wall, every surface reflecting 0.99: a
+/// slow solve (the residual falls as about 0.99 per iteration).
+fs::path closedSlowBox(const TempDir& dir) {
+  nlohmann::json scene = nlohmann::json::parse(readBytes(kCornell));
+  for (auto& [name, material] : scene["materials"].items()) material["diffuse"] = {0.99, 0.99, 0.99};
+  scene["objects"].push_back({{"type", "quad"},
+                              {"name", "front"},
+                              {"material", "white"},
+                              {"vertices", {{0, 0, 0}, {556, 0, 0}, {556, 548.8, 0}, {0, 548.8, 0}}}});
+  const fs::path file = dir / "closed.json";
+  std::ofstream(file) << scene.dump();
+  return file;
+}
+
+/// The iteration a radiosity checkpoint stands at, from its header.
+int checkpointIteration(const fs::path& file) {
+  const std::string text = readBytes(file);
+  const std::size_t at = text.find("\niteration ");
+  return at == std::string::npos ? -1 : std::stoi(text.substr(at + 11));
+}
+
+TEST(RadiosityResume, SigtermStopsWithACheckpointThatContinuesToTheSameBytes) {
+  TempDir dir("radiosity-sigterm");
+  const fs::path scene = closedSlowBox(dir);
+  const fs::path out = dir / "out.csv", checkpoint = dir / "out.csv.penumbra-checkpoint";
+  const std::string solve = "radiosity " + scene.string() + kSolve + " --tolerance 1e-300";
+  // The first periodic checkpoint says the solve is iterating.
+  const pid_t pid =
+      startCli(solve + " --max-iterations 1000000 --checkpoint-every 0.000001 --patches " + out.string(), dir / "log.txt");
+  const auto started = std::chrono::steady_clock::now();
+  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() - started < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGTERM);
+  ASSERT_EQ(waitForCli(pid), 130) << readBytes(dir / "log.txt");
+  EXPECT_NE(readBytes(dir / "log.txt").find("(interrupted: the files hold this iterate)"), std::string::npos)
+      << readBytes(dir / "log.txt");
+  const int stoppedAt = checkpointIteration(checkpoint);
+  ASSERT_GT(stoppedAt, 0);
+  // Continued to an iteration limit past it, against a solve to the same limit never stopped.
+  const std::string limited = solve + " --max-iterations " + std::to_string(stoppedAt + 300);
+  CliResult r = runCli(limited + " --patches " + (dir / "ref.csv").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = runCli(limited + " --patches " + out.string() + " --resume " + checkpoint.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(readBytes(out), readBytes(dir / "ref.csv")) << "stopped at iteration " << stoppedAt;
+  // The iteration limit leaves a checkpoint, which a higher limit continues.
+  EXPECT_EQ(checkpointIteration(checkpoint), stoppedAt + 300);
+}
+
 TEST(RadiosityResume, ASolveKilledAtRandomMomentsLeavesItsOutputOldOrWholeAndItsCheckpointLoadable) {
   TempDir dir("radiosity-kill");
   const fs::path out = dir / "out.csv", checkpoint = dir / "out.csv.penumbra-checkpoint";
