@@ -181,7 +181,8 @@ class Solver {
     const HierarchyNode& n = tree_[i];
     const DVec3 h = above + gathered_[i];
     if (n.leaf()) {
-      const DVec3 b = n.emission + n.reflectance * h;
+      // A leaf with no open part has nothing to reflect from (open_area.h).
+      const DVec3 b = divisor_[i] > 0.0 ? n.emission + n.reflectance * h : n.emission;
       const DVec3 d = b - b_[i];
       change += n.area * glm::dot(d, d);
       size += n.area * glm::dot(b, b);
@@ -194,6 +195,36 @@ class Solver {
       sum += tree_[n.children[c]].area * pushPull(n.children[c], h, change, size);
     b_[i] = n.area > 0.0 ? sum / n.area : DVec3(0.0);
     return b_[i];
+  }
+
+  /// Adds each leaf's irradiance from gathered_ (its own and its ancestors') into `out`.
+  void pushIrradiance(std::uint32_t i, const DVec3& above, std::vector<DVec3>& out) const {
+    const HierarchyNode& n = tree_[i];
+    const DVec3 h = above + gathered_[i];
+    if (n.leaf()) {
+      out[i] = h;
+      return;
+    }
+    for (std::uint32_t c = 0; c < n.childCount; ++c) pushIrradiance(n.children[c], h, out);
+  }
+
+  /// Per node (leaves set), the irradiance that the links carry straight from
+  /// emitters: the gather with every element sending its E alone. The
+  /// hybrid traces that part itself (render_integrators.h); total_ less it is
+  /// the light that has bounced at least once.
+  std::vector<DVec3> directIrradiance() {
+    if (offsets_.size() != tree_.size() + 1) return std::vector<DVec3>(tree_.size(), DVec3(0.0));  // no links
+    const std::vector<DVec3> b = b_, out = out_;
+    for (std::uint32_t i = 0; i < tree_.size(); ++i)
+      if (!tree_[i].cluster()) b_[i] = tree_[i].emission;
+    pull(tree_.root());
+    pullSent(tree_.root());
+    gather();
+    std::vector<DVec3> direct(tree_.size(), DVec3(0.0));
+    pushIrradiance(tree_.root(), DVec3(0.0), direct);
+    b_ = b;
+    out_ = out;
+    return direct;
   }
 
   void sortLinks() {
@@ -233,7 +264,8 @@ class Solver {
   void normaliseRows() {
     std::vector<double> elementRows(tree_.size(), 0.0), clusterRows(tree_.size(), 0.0);
     for (const Link& l : links_) {
-      const double a = tree_[l.source].area;
+      // What the source's open part sends through the link, over its power.
+      const double a = tree_[l.source].area * divisor_[l.source];
       if (a > 0.0) (clusterLink(l) ? clusterRows : elementRows)[l.source] += tree_[l.receiver].area * double(l.k) / a;
     }
     sendScale_.assign(tree_.size(), 1.0);
@@ -273,11 +305,63 @@ class Solver {
 
   /// What node j sends per area of its open part: its rays from buried points
   /// are blocked already, so the whole-area mean B would count burial twice.
+  /// B - E is the reflected light over the node's whole area, so per open
+  /// area it is (B - E) / d with d the node's divisor (setDivisors).
   DVec3 sent(std::uint32_t j) const {
-    const double f = open_[j];
-    if (f >= 1.0) return b_[j];
-    const DVec3& e = tree_[j].emission;
-    return f > 0.0 ? e + (b_[j] - e) / f : e;
+    const double d = divisor_[j];
+    if (d >= 1.0) return b_[j];
+    const DVec3& e = emission_[j];
+    return d > 0.0 ? e + (b_[j] - e) / d : e;
+  }
+
+  /// divisor_ of every node, from the open fractions and the links' factors
+  /// (view_). A leaf's open fraction f is an estimate from 64 strata, and its
+  /// links' K see its burial through 16 rays each: for an element almost
+  /// wholly buried the two disagree (a sliver triangle with one corner out
+  /// of a solid gets f = 1e-4 while some of its links' rays pass), and a
+  /// gathered irradiance from links that see more of its hemisphere than f
+  /// says, divided by f, sent more than it received; over links between
+  /// such slivers the iteration diverged. So, as the dense path divides a row
+  /// (restrictRowToOpenArea), the divisor is d = min(1, max(f, R)), R the
+  /// sum of the K that the leaf gathers through (its links and its
+  /// ancestors'), 0 where f = 0. Then no leaf sends more than rho times what
+  /// it gathers from its sources' most (the iteration is a contraction in the
+  /// largest B); an inner node's divisor is its leaves' area mean, so it
+  /// sends its open part's mean.
+  double setDivisors(std::uint32_t i, double above) {
+    const HierarchyNode& n = tree_[i];
+    const double r = above + view_[i];
+    if (n.leaf()) {
+      const double f = n.cluster() ? 1.0 : open_[i];
+      divisor_[i] = f >= 1.0 ? 1.0 : f <= 0.0 ? 0.0 : std::min(1.0, std::max(f, r));
+      return n.area * divisor_[i];
+    }
+    double sum = 0.0;
+    for (std::uint32_t c = 0; c < n.childCount; ++c) sum += setDivisors(n.children[c], r);
+    divisor_[i] = n.area > 0.0 ? std::min(1.0, sum / n.area) : 1.0;
+    return sum;
+  }
+
+  /// view_ (the sum of K over each node's own links as receiver) and divisor_.
+  void setViews() {
+    view_.assign(tree_.size(), 0.0);
+    for (const Link& l : links_) view_[l.receiver] += double(l.k);
+    divisor_.assign(tree_.size(), 1.0);
+    setDivisors(tree_.root(), 0.0);
+    emission_.resize(tree_.size(), DVec3(0.0));
+    for (std::uint32_t i = 0; i < tree_.size(); ++i)
+      if (!tree_[i].cluster()) emission_[i] = tree_[i].emission;
+    pullEmission(tree_.root());
+  }
+  void pullEmission(std::uint32_t i) {
+    const HierarchyNode& n = tree_[i];
+    if (!n.cluster()) return;  // an element's children emit what it does
+    DVec3 sum(0.0);
+    for (std::uint32_t c = 0; c < n.childCount; ++c) {
+      pullEmission(n.children[c]);
+      sum += tree_[n.children[c]].area * emission_[n.children[c]];
+    }
+    emission_[i] = n.area > 0.0 ? sum / n.area : DVec3(0.0);
   }
 
   /// The open fractions of the element nodes made since the last call.
@@ -312,12 +396,16 @@ class Solver {
   double threshold_ = 0.0;
   double floorArea_ = 0.0;
   double minClusterRadius_ = 0.0;
-  bool capped_ = false;  // refinement stopped at HierarchicalOptions::maxLinks
+  bool capped_ = false;
+  std::string diverged_;  // why the iteration stopped with a non-finite B  // refinement stopped at HierarchicalOptions::maxLinks
   std::vector<DVec3> b_, gathered_, total_;
   std::vector<double> sendScale_;  // per node (normaliseRows)
   std::vector<DVec3> out_;         // per node (pullSent)
   double largestRowSum_ = 0.0;
   std::vector<double> open_;  // per node: the open fraction of an element, 1 for clusters
+  std::vector<double> view_;     // per node: the sum of K over the links it receives through
+  std::vector<double> divisor_;  // per node (setDivisors)
+  std::vector<DVec3> emission_;  // per node: E, for a cluster its members' area mean
   std::vector<Link> links_;
   std::vector<std::size_t> offsets_;
   std::atomic<std::uint64_t> rays_{0};
@@ -401,6 +489,13 @@ bool Solver::iterate(Solution& solution, int pass) {
     pushPull(tree_.root(), DVec3(0.0), change, size);
     pullSent(tree_.root());
     ++iteration_;
+    // A NaN size would read as a zero residual: a non-finite B is a bug, never converged.
+    if (!std::isfinite(change) || !std::isfinite(size)) {
+      diverged_ = fmt::format("hierarchical radiosity: B became infinite or NaN at iteration {} of pass {} ({} links); "
+                              "this is a bug",
+                              iteration_, pass, links_.size());
+      return false;
+    }
     solution.residual = size > 0.0 ? std::sqrt(change / size) : 0.0;
     solution.iterations = iteration_;
     detail::record(solution, o,
@@ -452,6 +547,7 @@ Result<HierarchicalSolution> Solver::run() {
       computeLinks(firstNew);
       out.linkSeconds += since(start);
       sortLinks();
+      setViews();
       normaliseRows();
       out_.assign(tree_.size(), DVec3(0.0));
       pullSent(tree_.root());
@@ -470,25 +566,30 @@ Result<HierarchicalSolution> Solver::run() {
     total_.assign(tree_.size(), DVec3(0.0));
     b_.assign(tree_.size(), DVec3(0.0));
     open_.assign(tree_.size(), 1.0);
+    divisor_.assign(tree_.size(), 1.0);
+    emission_.assign(tree_.size(), DVec3(0.0));
     solution.residual = 0.0;
     detail::record(solution, options_.solve, {0, 0.0, std::numeric_limits<double>::quiet_NaN(), 0.0});
   }
+  if (!diverged_.empty()) return Error{diverged_};
   detail::finish(solution, options_.solve, "hierarchical radiosity");
 
+  const std::vector<DVec3> direct = directIrradiance();
   std::vector<std::uint32_t> leafNode;
   out.mesh = tree_.leafMesh(roots_, leafNode);
   out.system.area.reserve(leafNode.size());
   for (const std::uint32_t i : leafNode) {
     const HierarchyNode& n = tree_[i];
     // The open part alone receives, so it holds all of the reflected light.
-    const double f = open_[i];
+    const double f = divisor_[i];
     const double kept = f > 0.0 ? 1.0 / f : 0.0;
     out.system.area.push_back(n.area * f);
     out.system.reflectance.push_back(n.reflectance);
     out.system.emission.push_back(n.emission);
     solution.radiosity.push_back(f > 0.0 ? sent(i) : b_[i]);
     out.irradiance.push_back(total_[i] * kept);
-    if (options_.openFractions) out.openFraction.push_back(f);
+    out.indirectIrradiance.push_back((total_[i] - direct[i]) * kept);
+    if (options_.openFractions) out.openFraction.push_back(open_[i]);
   }
   out.links = links_.size();
   out.largestRowSum = largestRowSum_;

@@ -85,6 +85,10 @@ struct HierarchicalSolution {
   RadiositySystem system;  // of the leaves
   Solution solution;       // B per leaf
   std::vector<DVec3> irradiance;  // H per leaf: everything its links and its ancestors' gather
+  /// H_ind per leaf: the part of H that has left a surface by reflection
+  /// (H less what the links carry straight from emitters), the hybrid's
+  /// indirect light (render_integrators.h).
+  std::vector<DVec3> indirectIrradiance;
   std::vector<double> openFraction;  // per leaf; empty without HierarchicalOptions::openFractions
   std::size_t links = 0;
   std::size_t nodes = 0;

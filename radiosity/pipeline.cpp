@@ -103,8 +103,8 @@ Status checkOptions(const RadiosityOptions& options) {
     if (Status s = checkGpuSolve(options.settings.solver, options.gpu); !s) return s;
   if (options.settings.solver == SolverKind::Hierarchical) {
     if (options.keepMatrix)
-      return Error{"--solver hierarchical builds no form-factor matrix, which --matrix and the hybrid integrator "
-                   "need; use --solver jacobi, gauss-seidel or southwell for them"};
+      return Error{"--solver hierarchical builds no form-factor matrix, which --matrix needs; use --solver "
+                   "jacobi, gauss-seidel or southwell for it"};
     if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
       return Error{"--solver hierarchical refines its own elements; set radiosity.adaptive_threshold to 0 with it"};
   }
@@ -378,6 +378,7 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   result.mesh = std::move(s.mesh);
   result.system = std::move(s.system);
   result.solution = std::move(s.solution);
+  result.indirectIrradiance = std::move(s.indirectIrradiance);
   recordSolution(options, result);
   stats.set("device", options.device);
   return result;

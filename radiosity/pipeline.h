@@ -60,6 +60,10 @@ struct RadiosityResult {
   std::optional<FormFactorMatrix> formFactors;  // absent on the on-demand path or unless kept
   std::optional<FormFactorChecks> checks;       // absent on the on-demand path
   Solution solution;
+  /// Per element, the irradiance of light that has bounced at least once
+  /// (render_integrators.h's H_ind), where the solver gives it without F
+  /// (hierarchical); empty otherwise.
+  std::vector<DVec3> indirectIrradiance;
   Stats stats;
 };
 

@@ -114,6 +114,7 @@ class RadiosityIndirect final : public IndirectDiffuse {
 };
 
 std::vector<DVec3> indirectIrradiance(const RadiosityResult& r) {
+  if (!r.indirectIrradiance.empty()) return r.indirectIrradiance;  // the hierarchical solver's, from its links
   const std::size_t n = r.mesh.size();
   const FormFactorMatrix& f = *r.formFactors;
   std::vector<DVec3> bounced(n);
@@ -137,9 +138,12 @@ class HybridIntegrator final : public Integrator {
 
   Status prepare(const RenderContext& context, Stats& stats) override {
     const auto start = std::chrono::steady_clock::now();
-    if (Status s = ensureSolved(solved_, context, true, stats); !s) return s;
-    if (!solved_->formFactors)
-      return Error{"the hybrid integrator needs the radiosity solution's form factors (solve with keepMatrix)"};
+    // The hierarchical solver has no F but gives H_ind itself.
+    const bool needsMatrix = context.scene->radiosity.solver != SolverKind::Hierarchical;
+    if (Status s = ensureSolved(solved_, context, needsMatrix, stats); !s) return s;
+    if (!solved_->formFactors && solved_->indirectIrradiance.empty())
+      return Error{"the hybrid integrator needs the radiosity solution's form factors (solve with keepMatrix) or "
+                   "its indirect irradiance (the hierarchical solver's)"};
     const std::vector<DVec3> h = indirectIrradiance(*solved_);
     indirect_ = std::make_unique<RadiosityIndirect>(std::make_unique<SolutionView>(solved_, h));
     stats.set("hybrid.indirect_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -32,7 +32,9 @@ namespace penumbra {
 using SharedRadiosity = std::shared_ptr<const RadiosityResult>;
 
 std::unique_ptr<Integrator> makeRadiosityDisplayIntegrator(SharedRadiosity solved = nullptr);
-/// The hybrid needs F (for H_ind): a given solution must have kept it (RadiosityOptions::keepMatrix).
+/// The hybrid needs H_ind: from F, which a given solution must have kept
+/// (RadiosityOptions::keepMatrix), or from the hierarchical solver's links
+/// (RadiosityResult::indirectIrradiance).
 std::unique_ptr<Integrator> makeHybridIntegrator(SharedRadiosity solved = nullptr);
 
 /// raytrace's makeIntegrator, plus "radiosity" and "hybrid" over `solved`

@@ -380,3 +380,58 @@ TEST(Hierarchical, LinkCapStopsRefinementWithAWarning) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// Sliver triangles (long, a thousandth as wide) standing almost wholly
+/// inside a solid, as a CAD model's interpenetrating parts have them: the
+/// open-area strata (open_area.h, weighted by the Jacobian, which vanishes
+/// at a triangle's collapsed corner) give them open fractions of 1e-4 and
+/// less (4e-5 on 2CylinderEngine.glb), while their links' rays are not
+/// blocked alike. Sending E + (B - E) / f over such links made the
+/// iteration diverge to infinity, and the NaN residual then read as
+/// converged. Here the links see the slivers unoccluded (no visibility), the
+/// strongest form of that disagreement: the solve must stay finite, converge
+/// and conserve energy in the closed cube.
+TEST(Hierarchical, SliverTrianglesWithTinyOpenFractionsStayFinite) {
+  RadiosityMesh roots = test::closedCube(1);
+  const std::size_t box = roots.size();
+  // Two facing pairs of slivers 1e-3 apart, and one whose third corner lies
+  // 1e-9 off the line through the other two (area 5e-10).
+  for (int pair = 0; pair < 2; ++pair) {
+    const double y = 0.3 + 0.4 * pair;
+    addPolygonPatch(roots, {{0.2, y, 0.5}, {0.8, y, 0.5}, {0.5, y + 1e-3, 0.5}}, 0, 10 + 2 * pair, {});
+    addPolygonPatch(roots, {{0.2, y, 0.501}, {0.5, y + 1e-3, 0.501}, {0.8, y, 0.501}}, 0, 11 + 2 * pair, {});
+  }
+  addPolygonPatch(roots, {{0.2, 0.5, 0.2}, {0.8, 0.5, 0.2}, {0.5, 0.5 + 1e-9, 0.2}}, 0, 14, {});
+  ASSERT_EQ(roots.size(), box + 5);
+  RadiositySystem system = cubeWithLight(roots, 0.8);
+  HierarchicalOptions o = options(0.0, 0.005);
+  o.floor.maxDepth = 3;
+  o.openFractions = [](const RadiosityMesh& mesh) {
+    std::vector<double> f(mesh.size(), 1.0);
+    for (std::size_t e = 0; e < mesh.size(); ++e)
+      if (mesh.elements[e].area < 1e-3) f[e] = 1e-4 * (1.0 + double(e % 3));  // the slivers and their children
+    return f;
+  };
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, o);
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  EXPECT_TRUE(h->solution.converged);
+  ASSERT_TRUE(std::isfinite(h->solution.residual));
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    ASSERT_TRUE(std::isfinite(h->solution.radiosity[e].x) && std::isfinite(h->irradiance[e].x) &&
+                std::isfinite(h->system.area[e]))
+        << "leaf " << e;
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+  // The cube's own faces are the furnace's, little changed by slivers of 1e-3 m^2 in all.
+  const std::vector<DVec3> m = patchMeans(h->mesh, h->solution.radiosity);
+  for (std::size_t p = 1; p < box; ++p) EXPECT_LT(m[p].x, 5.0) << "face " << p;
+}
+
+}  // namespace
+}  // namespace penumbra

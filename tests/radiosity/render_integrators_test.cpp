@@ -164,6 +164,35 @@ TEST(PathTracerValidation, HybridOnTheDiffuseBoxCountsDirectLightOnce) {
   EXPECT_LT(errors.second, 0.015);
 }
 
+/// The hybrid over a hierarchical solution (no F: H_ind comes from its links,
+/// radiosity/hierarchical.h) against the hybrid over the dense one, per wall.
+/// Both trace the same shadow rays (same seed), so they differ only by H_ind:
+/// the two solutions' B differ per wall by up to 2 % (bench/radiosity_hierarchical.md),
+/// and the indirect part is about half of what the walls show, so 1.5 % per wall.
+TEST(PathTracerValidation, HybridOnAHierarchicalSolutionMatchesTheDenseOnes) {
+  Scene scene = cornellBox(kResolution);
+  RenderOptions o = quiet(scene, "hybrid", 16);
+  o.settings.lightSamples = 4;
+  o.integratorFactory = radiosityIntegratorFactory(solveCornell(2500.0, true));
+  Result<RenderOutput> dense = render(scene, o);
+  ASSERT_TRUE(dense.ok()) << dense.error().message;
+  // The integrator's own solve, as `penumbra render --integrator hybrid` makes it.
+  scene.radiosity.solver = SolverKind::Hierarchical;
+  scene.radiosity.maxElementArea = 2500.0;
+  scene.radiosity.tolerance = 1e-6;
+  o.integratorFactory = radiosityIntegratorFactory();
+  Result<RenderOutput> hierarchical = render(scene, o);
+  ASSERT_TRUE(hierarchical.ok()) << hierarchical.error().message;
+  EXPECT_EQ(std::get<std::string>(*hierarchical->stats.find("radiosity.solver.name")), "hierarchical");
+  const auto pixels = wallPixels(scene);
+  const std::map<std::string, double> d = wallMeans(dense->image, pixels), h = wallMeans(hierarchical->image, pixels);
+  for (const char* wall : kWalls) {
+    std::printf("  hybrid %-10s dense %.4f hierarchical %.4f  %+.2f%%\n", wall, d.at(wall), h.at(wall),
+                100.0 * (h.at(wall) / d.at(wall) - 1.0));
+    EXPECT_NEAR(h.at(wall), d.at(wall), 0.015 * d.at(wall)) << wall;
+  }
+}
+
 TEST(RenderIntegrators, RadiosityShowsALoneEmitterAtItsRadiance) {
   Scene scene;
   scene.camera.eye = Vec3(0, 0, 5);
