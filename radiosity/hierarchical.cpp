@@ -107,8 +107,14 @@ class Solver {
   /// self-link still opens, so its members' exchange among themselves is
   /// kept); otherwise a dense model's clusters, whose bounding spheres
   /// overlap, would be refined against each other down to its triangles.
+  /// Nor is a node with no more area than a quarter of a floor element
+  /// (floorArea_): a cluster of slivers has a bounding sphere of their
+  /// length however few it holds, and was refined down to sliver pairs,
+  /// n^2 links among a CAD model's tessellated cylinders; a sliver element
+  /// longer than the floor's edge is not split for its length alone.
   bool refinable(std::uint32_t i) const {
     const HierarchyNode& n = tree_[i];
+    if (floorArea_ > 0.0 && n.area <= floorArea_) return false;
     if (n.cluster()) return n.radius > minClusterRadius_;
     return tree_.splittable(i);
   }

@@ -14,7 +14,9 @@
 // is. A cluster whose bounding sphere is no larger than the element floor
 // (half the floor's edge, or a thousandth of the scene without a floor) is
 // not opened for a link to another node: it stands for its members, as an
-// element at the floor does (its link to itself still opens). At most
+// element at the floor does (its link to itself still opens); nor is a
+// node, cluster or element, whose area is no more than a quarter of a floor
+// element's (slivers: their spheres are as large as they are long). At most
 // `maxLinks` new links are made per pass; past that, refinement stops and
 // the solution carries a warning. Bref is the emitted power spread over the whole area (sum A E / sum A),
 // so epsilon is relative and unitless. Fbound is an upper bound on the

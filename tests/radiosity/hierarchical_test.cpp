@@ -435,3 +435,47 @@ TEST(Hierarchical, SliverTrianglesWithTinyOpenFractionsStayFinite) {
 
 }  // namespace
 }  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// A uniform number in [0, 1) from a splitmix64 state.
+double uniform01(std::uint64_t& state) {
+  std::uint64_t x = (state += 0x9e3779b97f4a7c15ull);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return double((x ^ (x >> 31)) >> 11) * 0x1.0p-53;
+}
+
+/// A model of many sliver triangles (0.2 long, 1e-3 wide: a CAD model's
+/// tessellated cylinders) in a lit box. Each is longer than half the
+/// floor's edge, so their clusters' bounding spheres stay larger than the
+/// floor however few slivers they hold; opened for their radius alone they
+/// were refined down to sliver pairs (n^2 links). A cluster whose members
+/// add up to no more area than the floor's stands for them.
+TEST(Hierarchical, ManySliversLinkThroughClusters) {
+  RadiosityMesh roots = test::closedCube(1);
+  std::uint64_t state = 7;
+  const int slivers = 1500;
+  for (int s = 0; s < slivers; ++s) {
+    const DVec3 c(0.3 + 0.4 * uniform01(state), 0.2 + 0.3 * uniform01(state), 0.3 + 0.4 * uniform01(state));
+    const double a = 6.283185307179586 * uniform01(state), b = 3.141592653589793 * uniform01(state);
+    const DVec3 along(std::cos(a) * std::sin(b), std::sin(a) * std::sin(b), std::cos(b));
+    const DVec3 side = glm::normalize(glm::cross(along, std::abs(along.z) < 0.9 ? DVec3(0, 0, 1) : DVec3(1, 0, 0)));
+    addPolygonPatch(roots, {c - 0.1 * along, c + 0.1 * along, c + 1e-3 * side}, 0, std::uint32_t(10 + s), {});
+  }
+  const RadiositySystem system = cubeWithLight(roots, 0.7);
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, options(0.25));
+  ASSERT_TRUE(h.ok());
+  EXPECT_TRUE(h->solution.converged);
+  EXPECT_LT(h->links, std::size_t(20 * slivers)) << h->links << " links, " << h->clusterLinks << " with clusters";
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+}
+
+}  // namespace
+}  // namespace penumbra
