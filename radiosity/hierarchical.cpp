@@ -42,6 +42,12 @@ double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// How far normaliseRows may raise a leaf's cluster links towards its
+/// closed fraction: a leaf whose links fall far short has its transport
+/// missing elsewhere (links whose rays were all blocked), which more
+/// through its cluster links would misplace.
+constexpr double kLargestRaise = 2.0;
+
 class Solver {
  public:
   Solver(const RadiosityMesh& roots, const RadiositySystem& system, const HierarchicalOptions& options)
@@ -266,7 +272,12 @@ class Solver {
   /// exact; cluster links are centroid estimates over projected areas
   /// estimated from above, which overstate it. So where a leaf's row sum
   /// is over 1, what it sends into cluster links is scaled (sendScale_) to
-  /// bring it to 1: no leaf sends out more than it has.
+  /// bring it to 1: no leaf sends out more than it has. Given the closed
+  /// fractions (what each row should sum to), a leaf's cluster links are
+  /// scaled to bring its row to that, up as well as down (at most
+  /// kLargestRaise times): bringing rows down only left those the centroid
+  /// estimates and the 16 rays had made short, 1.1-1.4 % of the power in a
+  /// closed room with a finely tessellated sphere.
   void normaliseRows() {
     std::vector<double> elementRows(tree_.size(), 0.0), clusterRows(tree_.size(), 0.0);
     for (const Link& l : links_) {
@@ -285,8 +296,13 @@ class Solver {
     clusters += clusterRows[i];
     for (std::uint32_t c = 0; c < n.childCount; ++c) normalise(n.children[c], elements, clusters, elementRows, clusterRows);
     if (!n.leaf()) return;
-    largestRowSum_ = std::max(largestRowSum_, elements + clusters);
-    if (elements + clusters > 1.0 && clusters > 0.0) sendScale_[i] = std::max(0.0, 1.0 - elements) / clusters;
+    const double sum = elements + clusters;
+    largestRowSum_ = std::max(largestRowSum_, sum);
+    if (clusters <= 0.0) return;
+    if (options_.closedFractions)
+      sendScale_[i] = std::clamp((closed_[i] - elements) / clusters, 0.0, kLargestRaise);
+    else if (sum > 1.0)
+      sendScale_[i] = std::max(0.0, 1.0 - elements) / clusters;
   }
 
   /// out_: what each node sends into cluster links, sent() with its leaves'
@@ -374,7 +390,8 @@ class Solver {
   void computeOpenFractions() {
     const std::size_t from = open_.size();
     open_.resize(tree_.size(), 1.0);
-    if (!options_.openFractions || from == tree_.size()) return;
+    closed_.resize(tree_.size(), 1.0);
+    if ((!options_.openFractions && !options_.closedFractions) || from == tree_.size()) return;
     RadiosityMesh mesh;
     mesh.vertices.assign(tree_.vertices().begin(), tree_.vertices().end());
     std::vector<std::uint32_t> nodes;
@@ -384,8 +401,14 @@ class Solver {
       mesh.elements.push_back(n.asElement());
       nodes.push_back(i);
     }
-    const std::vector<double> f = options_.openFractions(mesh);
-    for (std::size_t k = 0; k < nodes.size(); ++k) open_[nodes[k]] = f[k];
+    if (options_.openFractions) {
+      const std::vector<double> f = options_.openFractions(mesh);
+      for (std::size_t k = 0; k < nodes.size(); ++k) open_[nodes[k]] = f[k];
+    }
+    if (options_.closedFractions) {
+      const std::vector<double> c = options_.closedFractions(mesh);
+      for (std::size_t k = 0; k < nodes.size(); ++k) closed_[nodes[k]] = c[k];
+    }
   }
 
   /// Jacobi iterations over the current links until the tolerance; false when
@@ -409,6 +432,7 @@ class Solver {
   std::vector<DVec3> out_;         // per node (pullSent)
   double largestRowSum_ = 0.0;
   std::vector<double> open_;  // per node: the open fraction of an element, 1 for clusters
+  std::vector<double> closed_;  // per node: HierarchicalOptions::closedFractions of an element, 1 for clusters
   std::vector<double> view_;     // per node: the sum of K over the links it receives through
   std::vector<double> divisor_;  // per node (setDivisors)
   std::vector<DVec3> emission_;  // per node: E, for a cluster its members' area mean

@@ -78,6 +78,11 @@ struct HierarchicalOptions {
   /// E + (B - E) / f from its open part, since its rays from buried points are
   /// blocked already, and the leaves' B and areas are given for the open part.
   std::function<std::vector<double>(const RadiosityMesh&)> openFractions;
+  /// The share of each element's open view that ends on surfaces' fronts
+  /// (radiosity/open_area.h, closedFractions): what its row sums to. Unset:
+  /// unknown, and rows are only kept from summing over 1. With it, each
+  /// leaf's row is brought to it (hierarchical.cpp, normaliseRows).
+  std::function<std::vector<double>(const RadiosityMesh&)> closedFractions;
   /// Told what refinement is doing ("pass 2: refining, 15234 links"), from the calling thread.
   std::function<void(const std::string&)> onStatus;
 };

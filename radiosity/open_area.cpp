@@ -96,6 +96,44 @@ std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& 
   return fraction;
 }
 
+std::vector<double> closedFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
+                                    std::uint64_t seed) {
+  std::vector<double> fraction(mesh.size(), 1.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t e = r.begin(); e < r.end(); ++e) {
+      constexpr int side = 4, raySide = 4;
+      Pcg32 rng(mix64(seed ^ mix64(e * 0x9E3779B97F4A7C15ULL + 0xC105ED)), e);
+      const Element& el = mesh.elements[e];
+      const DVec3 c0 = mesh.corner(el, 0), c1 = mesh.corner(el, 1), c2 = mesh.corner(el, 2);
+      const DVec3 c3 = el.vertexCount == 4 ? mesh.corner(el, 3) : c2;
+      double closed = 0.0, open = 0.0;
+      for (int a = 0; a < side; ++a)
+        for (int b = 0; b < side; ++b) {
+          const double u = (a + rng.nextFloat()) / side, v = (b + rng.nextFloat()) / side;
+          const DVec3 p = (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
+          const double jacobian =
+              glm::length(glm::cross((1 - v) * (c1 - c0) + v * (c2 - c3), (1 - u) * (c3 - c0) + u * (c2 - c1)));
+          const Vec3 origin(p + margin * el.normal), normal(el.normal);
+          int front = 0, back = 0;
+          for (int i = 0; i < raySide; ++i)
+            for (int j = 0; j < raySide; ++j) {
+              const Vec2 s((i + rng.nextFloat()) / raySide, (j + rng.nextFloat()) / raySide);
+              const Ray ray{origin, 0.0f, aroundNormal(sampleCosineHemisphere(s), normal), kInfinity};
+              RayHit hit;
+              if (!embree.intersect(ray, hit)) continue;
+              if (embree.surface(ray, hit).frontFace) ++front;
+              else ++back;
+            }
+          if (back == raySide * raySide) continue;  // buried: not part of the open view
+          open += jacobian;
+          closed += jacobian * front / double(raySide * raySide);
+        }
+      fraction[e] = open > 0.0 ? closed / open : 1.0;
+    }
+  });
+  return fraction;
+}
+
 double restrictRowToOpenArea(std::span<float> row, double openFraction) {
   if (openFraction >= 1.0) return 1.0;
   if (openFraction <= 0.0) {

@@ -45,6 +45,14 @@ inline constexpr int kOpenAreaRays = 16;    // 4 x 4 strata per point
 std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
                                   std::uint64_t seed, const WorkDone& elementsDone = {});
 
+/// Per element, the share of its open part's view that ends on surfaces'
+/// fronts: of 4 x 4 stratified points, those from which not every one of
+/// 4 x 4 cosine-distributed rays meets a back face, the share of their rays
+/// that meet a front face (1 for an element with no open point). In a
+/// closed scene 1; what a row of F sums to, as these rays estimate it.
+std::vector<double> closedFractions(const RadiosityMesh& mesh, const EmbreeScene& embree, double margin,
+                                    std::uint64_t seed);
+
 /// Row i divided by d = min(1, max(f_i, sum_j F_ij)), returned: by the open
 /// fraction, except that a row is not raised above a sum of 1 (where the
 /// row's own quadrature saw more of the element open than the strata did);

@@ -339,6 +339,9 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
       return openFractions(mesh, tracer.embree(), tracer.margin(), seed);
     };
   }
+  h.closedFractions = [&tracer = *visibility.value(), seed = options.seed](const RadiosityMesh& mesh) {
+    return closedFractions(mesh, tracer.embree(), tracer.margin(), seed);
+  };
   start = std::chrono::steady_clock::now();
   Result<HierarchicalSolution> solved = solveHierarchical(roots, rootSystem, h);
   status.finish();

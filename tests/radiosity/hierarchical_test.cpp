@@ -354,6 +354,63 @@ TEST(Hierarchical, ClusterLinksConserveEnergyInsideATessellatedSphere) {
   EXPECT_LT(worst, 0.03);
 }
 
+/// Blocks segments that pass through a ball: a sphere of triangles inside
+/// the cube, traced as the ball its triangles' planes enclose.
+class BallOccluder final : public Visibility {
+ public:
+  BallOccluder(DVec3 centre, double radius) : centre_(centre), radius_(radius) {}
+  bool visible(const DVec3& a, const DVec3&, const DVec3& b, const DVec3&) const override {
+    const DVec3 d = b - a;
+    const double t = std::clamp(glm::dot(centre_ - a, d) / glm::dot(d, d), 0.0, 1.0);
+    return glm::length(a + t * d - centre_) > radius_;
+  }
+
+ private:
+  DVec3 centre_;
+  double radius_;
+};
+
+/// The closed cube, lit from its floor, with a ball of 512 triangles facing
+/// out at its centre: the triangles are below the floor's size, so clusters
+/// of them carry the transport, and the ball shadows pairs partly, where
+/// the links' 16 rays make their factors noisy both ways. Every surface's
+/// view ends on a front face (closed fractions 1): brought to that up as
+/// well as down, the rows keep the balance that bringing them down only
+/// loses.
+TEST(Hierarchical, ClosedFractionsBalanceACubeWithATessellatedBall) {
+  RadiosityMesh roots = test::closedCube(1);
+  const DVec3 centre(0.5, 0.5, 0.5);
+  const double radius = 0.25;
+  const RadiosityMesh ball = insideOfSphere(3);
+  for (const Element& e : ball.elements) {
+    const DVec3 p0 = ball.corner(e, 0), p1 = ball.corner(e, 1), p2 = ball.corner(e, 2);
+    addPolygonPatch(roots, {centre + radius * p0, centre + radius * p2, centre + radius * p1}, 0,
+                    std::uint32_t(roots.patches.size()), {});  // reversed again: facing out
+  }
+  const RadiositySystem system = cubeWithLight(roots, 0.8);
+  const BallOccluder occluder(centre, 0.97 * radius);
+  HierarchicalOptions o = options(0.25, 0.005);
+  o.visibility = &occluder;
+  const auto imbalance = [&](const HierarchicalOptions& with) {
+    const Result<HierarchicalSolution> h = solveHierarchical(roots, system, with);
+    EXPECT_TRUE(h.ok() && h->solution.converged);
+    EXPECT_GT(h->clusterLinks, 0u);
+    double emitted = 0.0, absorbed = 0.0;
+    for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+      emitted += h->system.area[e] * h->system.emission[e].x;
+      absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+    }
+    return absorbed / emitted - 1.0;
+  };
+  const double without = imbalance(o);
+  o.closedFractions = [](const RadiosityMesh& mesh) { return std::vector<double>(mesh.size(), 1.0); };
+  const double with = imbalance(o);
+  std::printf("  absorbed / emitted - 1: %+.4f%% without the closed fractions, %+.4f%% with\n", 100 * without,
+              100 * with);
+  EXPECT_LT(std::abs(with), 1e-3);
+  EXPECT_LT(std::abs(with), 0.5 * std::abs(without));
+}
+
 }  // namespace
 }  // namespace penumbra
 
