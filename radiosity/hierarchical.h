@@ -36,9 +36,11 @@
 // Energy: a cluster's projected area is estimated from above, so cluster
 // links may send out more than leaves a node. A leaf's row sum (what
 // fraction of its power all links from it and from its ancestors carry) is
-// summed over the links, and every source node's K are scaled by 1 / the
-// largest row sum of the leaves below it, where that is over 1: no leaf
-// sends more than it has, and a closed scene absorbs what it emits.
+// summed over the links, and what the leaf sends into cluster links is
+// scaled to bring it to 1 where it is over 1 (no leaf sends more than it
+// has), or, given the elements' closed fractions (the share of their view
+// that ends on surfaces), to that, up as well as down: then a closed scene
+// absorbs what it emits.
 //
 // Solve: Jacobi over the links (gather K B at every node), then push-pull
 // (irradiance pushed down to the leaves, B = E + rho H there, area-weighted
