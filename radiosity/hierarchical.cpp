@@ -346,10 +346,11 @@ class Solver {
   /// such slivers the iteration diverged. So, as the dense path divides a row
   /// (restrictRowToOpenArea), the divisor is d = min(1, max(f, R)), R the
   /// sum of the K that the leaf gathers through (its links and its
-  /// ancestors'), 0 where f = 0. Then no leaf sends more than rho times what
-  /// it gathers from its sources' most (the iteration is a contraction in the
-  /// largest B); an inner node's divisor is its leaves' area mean, so it
-  /// sends its open part's mean.
+  /// ancestors'), 0 where f = 0. Then, by the factors as computed, no leaf
+  /// sends more than rho times the largest B of its sources (normaliseRows
+  /// may raise cluster links towards the closed fractions, but no row over
+  /// 1, which bounds the iteration by power); an inner node's divisor is its
+  /// leaves' area mean, so it sends its open part's mean.
   double setDivisors(std::uint32_t i, double above) {
     const HierarchyNode& n = tree_[i];
     const double r = above + view_[i];
