@@ -14,7 +14,9 @@
 // is. A cluster whose bounding sphere is no larger than the element floor
 // (half the floor's edge, or a thousandth of the scene without a floor) is
 // not opened for a link to another node: it stands for its members, as an
-// element at the floor does (its link to itself still opens). At most
+// element at the floor does (its link to itself still opens); nor is a
+// node, cluster or element, whose area is no more than a quarter of a floor
+// element's (slivers: their spheres are as large as they are long). At most
 // `maxLinks` new links are made per pass; past that, refinement stops and
 // the solution carries a warning. Bref is the emitted power spread over the whole area (sum A E / sum A),
 // so epsilon is relative and unitless. Fbound is an upper bound on the
@@ -34,9 +36,11 @@
 // Energy: a cluster's projected area is estimated from above, so cluster
 // links may send out more than leaves a node. A leaf's row sum (what
 // fraction of its power all links from it and from its ancestors carry) is
-// summed over the links, and every source node's K are scaled by 1 / the
-// largest row sum of the leaves below it, where that is over 1: no leaf
-// sends more than it has, and a closed scene absorbs what it emits.
+// summed over the links, and what the leaf sends into cluster links is
+// scaled to bring it to 1 where it is over 1 (no leaf sends more than it
+// has), or, given the elements' closed fractions (the share of their view
+// that ends on surfaces), to that, up as well as down: then a closed scene
+// absorbs what it emits.
 //
 // Solve: Jacobi over the links (gather K B at every node), then push-pull
 // (irradiance pushed down to the leaves, B = E + rho H there, area-weighted
@@ -102,6 +106,11 @@ struct HierarchicalOptions {
   /// Called after every iteration with the state (checkpoints are taken
   /// there); set, the solution carries the final state too.
   std::function<void(const HierarchicalState&)> onState;
+  /// The share of each element's open view that ends on surfaces' fronts
+  /// (radiosity/open_area.h, closedFractions): what its row sums to. Unset:
+  /// unknown, and rows are only kept from summing over 1. With it, each
+  /// leaf's row is brought to it (hierarchical.cpp, normaliseRows).
+  std::function<std::vector<double>(const RadiosityMesh&)> closedFractions;
   /// Told what refinement is doing ("pass 2: refining, 15234 links"), from the calling thread.
   std::function<void(const std::string&)> onStatus;
 };
@@ -111,6 +120,10 @@ struct HierarchicalSolution {
   RadiositySystem system;  // of the leaves
   Solution solution;       // B per leaf
   std::vector<DVec3> irradiance;  // H per leaf: everything its links and its ancestors' gather
+  /// H_ind per leaf: the part of H that has left a surface by reflection
+  /// (H less what the links carry straight from emitters), the hybrid's
+  /// indirect light (render_integrators.h).
+  std::vector<DVec3> indirectIrradiance;
   std::vector<double> openFraction;  // per leaf; empty without HierarchicalOptions::openFractions
   std::size_t links = 0;
   std::size_t nodes = 0;

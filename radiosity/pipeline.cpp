@@ -115,8 +115,8 @@ Status checkOptions(const RadiosityOptions& options) {
   }
   if (options.settings.solver == SolverKind::Hierarchical) {
     if (options.keepMatrix)
-      return Error{"--solver hierarchical builds no form-factor matrix, which --matrix and the hybrid integrator "
-                   "need; use --solver jacobi, gauss-seidel or southwell for them"};
+      return Error{"--solver hierarchical builds no form-factor matrix, which --matrix needs; use --solver "
+                   "jacobi, gauss-seidel or southwell for it"};
     if (options.settings.adaptiveThreshold > 0.0 && !options.mesh)
       return Error{"--solver hierarchical refines its own elements; set radiosity.adaptive_threshold to 0 with it"};
   }
@@ -355,6 +355,9 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
       return openFractions(mesh, tracer.embree(), tracer.margin(), seed);
     };
   }
+  h.closedFractions = [&tracer = *visibility.value(), seed = options.seed](const RadiosityMesh& mesh) {
+    return closedFractions(mesh, tracer.embree(), tracer.margin(), seed);
+  };
   start = std::chrono::steady_clock::now();
   Result<HierarchicalSolution> solved = solveHierarchical(roots, rootSystem, h);
   status.finish();
@@ -395,6 +398,7 @@ Result<RadiosityResult> solveHierarchicalStep(const Scene& scene, const Radiosit
   result.system = std::move(s.system);
   result.solution = std::move(s.solution);
   result.hierarchicalState = std::move(s.state);
+  result.indirectIrradiance = std::move(s.indirectIrradiance);
   recordSolution(options, result);
   stats.set("device", options.device);
   return result;

@@ -354,6 +354,63 @@ TEST(Hierarchical, ClusterLinksConserveEnergyInsideATessellatedSphere) {
   EXPECT_LT(worst, 0.03);
 }
 
+/// Blocks segments that pass through a ball: a sphere of triangles inside
+/// the cube, traced as the ball its triangles' planes enclose.
+class BallOccluder final : public Visibility {
+ public:
+  BallOccluder(DVec3 centre, double radius) : centre_(centre), radius_(radius) {}
+  bool visible(const DVec3& a, const DVec3&, const DVec3& b, const DVec3&) const override {
+    const DVec3 d = b - a;
+    const double t = std::clamp(glm::dot(centre_ - a, d) / glm::dot(d, d), 0.0, 1.0);
+    return glm::length(a + t * d - centre_) > radius_;
+  }
+
+ private:
+  DVec3 centre_;
+  double radius_;
+};
+
+/// The closed cube, lit from its floor, with a ball of 512 triangles facing
+/// out at its centre: the triangles are below the floor's size, so clusters
+/// of them carry the transport, and the ball shadows pairs partly, where
+/// the links' 16 rays make their factors noisy both ways. Every surface's
+/// view ends on a front face (closed fractions 1): brought to that up as
+/// well as down, the rows keep the balance that bringing them down only
+/// loses.
+TEST(Hierarchical, ClosedFractionsBalanceACubeWithATessellatedBall) {
+  RadiosityMesh roots = test::closedCube(1);
+  const DVec3 centre(0.5, 0.5, 0.5);
+  const double radius = 0.25;
+  const RadiosityMesh ball = insideOfSphere(3);
+  for (const Element& e : ball.elements) {
+    const DVec3 p0 = ball.corner(e, 0), p1 = ball.corner(e, 1), p2 = ball.corner(e, 2);
+    addPolygonPatch(roots, {centre + radius * p0, centre + radius * p2, centre + radius * p1}, 0,
+                    std::uint32_t(roots.patches.size()), {});  // reversed again: facing out
+  }
+  const RadiositySystem system = cubeWithLight(roots, 0.8);
+  const BallOccluder occluder(centre, 0.97 * radius);
+  HierarchicalOptions o = options(0.25, 0.005);
+  o.visibility = &occluder;
+  const auto imbalance = [&](const HierarchicalOptions& with) {
+    const Result<HierarchicalSolution> h = solveHierarchical(roots, system, with);
+    EXPECT_TRUE(h.ok() && h->solution.converged);
+    EXPECT_GT(h->clusterLinks, 0u);
+    double emitted = 0.0, absorbed = 0.0;
+    for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+      emitted += h->system.area[e] * h->system.emission[e].x;
+      absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+    }
+    return absorbed / emitted - 1.0;
+  };
+  const double without = imbalance(o);
+  o.closedFractions = [](const RadiosityMesh& mesh) { return std::vector<double>(mesh.size(), 1.0); };
+  const double with = imbalance(o);
+  std::printf("  absorbed / emitted - 1: %+.4f%% without the closed fractions, %+.4f%% with\n", 100 * without,
+              100 * with);
+  EXPECT_LT(std::abs(with), 1e-3);
+  EXPECT_LT(std::abs(with), 0.5 * std::abs(without));
+}
+
 }  // namespace
 }  // namespace penumbra
 
@@ -376,6 +433,105 @@ TEST(Hierarchical, LinkCapStopsRefinementWithAWarning) {
   ASSERT_EQ(capped->warnings.size(), 1u);
   EXPECT_NE(capped->warnings[0].find("200 links"), std::string::npos) << capped->warnings[0];
   EXPECT_LT(capped->links, free->links);
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// Sliver triangles (long, a thousandth as wide) standing almost wholly
+/// inside a solid, as a CAD model's interpenetrating parts have them: the
+/// open-area strata (open_area.h, weighted by the Jacobian, which vanishes
+/// at a triangle's collapsed corner) give them open fractions of 1e-4 and
+/// less (4e-5 on 2CylinderEngine.glb), while their links' rays are not
+/// blocked alike. Sending E + (B - E) / f over such links made the
+/// iteration diverge to infinity, and the NaN residual then read as
+/// converged. Here the links see the slivers unoccluded (no visibility), the
+/// strongest form of that disagreement: the solve must stay finite, converge
+/// and conserve energy in the closed cube.
+TEST(Hierarchical, SliverTrianglesWithTinyOpenFractionsStayFinite) {
+  RadiosityMesh roots = test::closedCube(1);
+  const std::size_t box = roots.size();
+  // Two facing pairs of slivers 1e-3 apart, and one whose third corner lies
+  // 1e-9 off the line through the other two (area 5e-10).
+  for (int pair = 0; pair < 2; ++pair) {
+    const double y = 0.3 + 0.4 * pair;
+    addPolygonPatch(roots, {{0.2, y, 0.5}, {0.8, y, 0.5}, {0.5, y + 1e-3, 0.5}}, 0, 10 + 2 * pair, {});
+    addPolygonPatch(roots, {{0.2, y, 0.501}, {0.5, y + 1e-3, 0.501}, {0.8, y, 0.501}}, 0, 11 + 2 * pair, {});
+  }
+  addPolygonPatch(roots, {{0.2, 0.5, 0.2}, {0.8, 0.5, 0.2}, {0.5, 0.5 + 1e-9, 0.2}}, 0, 14, {});
+  ASSERT_EQ(roots.size(), box + 5);
+  RadiositySystem system = cubeWithLight(roots, 0.8);
+  HierarchicalOptions o = options(0.0, 0.005);
+  o.floor.maxDepth = 3;
+  o.openFractions = [](const RadiosityMesh& mesh) {
+    std::vector<double> f(mesh.size(), 1.0);
+    for (std::size_t e = 0; e < mesh.size(); ++e)
+      if (mesh.elements[e].area < 1e-3) f[e] = 1e-4 * (1.0 + double(e % 3));  // the slivers and their children
+    return f;
+  };
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, o);
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  EXPECT_TRUE(h->solution.converged);
+  ASSERT_TRUE(std::isfinite(h->solution.residual));
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    ASSERT_TRUE(std::isfinite(h->solution.radiosity[e].x) && std::isfinite(h->irradiance[e].x) &&
+                std::isfinite(h->system.area[e]))
+        << "leaf " << e;
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
+  // The cube's own faces are the furnace's, little changed by slivers of 1e-3 m^2 in all.
+  const std::vector<DVec3> m = patchMeans(h->mesh, h->solution.radiosity);
+  for (std::size_t p = 1; p < box; ++p) EXPECT_LT(m[p].x, 5.0) << "face " << p;
+}
+
+}  // namespace
+}  // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// A uniform number in [0, 1) from a splitmix64 state.
+double uniform01(std::uint64_t& state) {
+  std::uint64_t x = (state += 0x9e3779b97f4a7c15ull);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return double((x ^ (x >> 31)) >> 11) * 0x1.0p-53;
+}
+
+/// A model of many sliver triangles (0.2 long, 1e-3 wide: a CAD model's
+/// tessellated cylinders) in a lit box. Each is longer than half the
+/// floor's edge, so their clusters' bounding spheres stay larger than the
+/// floor however few slivers they hold; opened for their radius alone they
+/// were refined down to sliver pairs (n^2 links). A cluster whose members
+/// add up to no more area than the floor's stands for them.
+TEST(Hierarchical, ManySliversLinkThroughClusters) {
+  RadiosityMesh roots = test::closedCube(1);
+  std::uint64_t state = 7;
+  const int slivers = 1500;
+  for (int s = 0; s < slivers; ++s) {
+    const DVec3 c(0.3 + 0.4 * uniform01(state), 0.2 + 0.3 * uniform01(state), 0.3 + 0.4 * uniform01(state));
+    const double a = 6.283185307179586 * uniform01(state), b = 3.141592653589793 * uniform01(state);
+    const DVec3 along(std::cos(a) * std::sin(b), std::sin(a) * std::sin(b), std::cos(b));
+    const DVec3 side = glm::normalize(glm::cross(along, std::abs(along.z) < 0.9 ? DVec3(0, 0, 1) : DVec3(1, 0, 0)));
+    addPolygonPatch(roots, {c - 0.1 * along, c + 0.1 * along, c + 1e-3 * side}, 0, std::uint32_t(10 + s), {});
+  }
+  const RadiositySystem system = cubeWithLight(roots, 0.7);
+  const Result<HierarchicalSolution> h = solveHierarchical(roots, system, options(0.25));
+  ASSERT_TRUE(h.ok());
+  EXPECT_TRUE(h->solution.converged);
+  EXPECT_LT(h->links, std::size_t(20 * slivers)) << h->links << " links, " << h->clusterLinks << " with clusters";
+  double emitted = 0.0, absorbed = 0.0;
+  for (std::size_t e = 0; e < h->mesh.size(); ++e) {
+    emitted += h->system.area[e] * h->system.emission[e].x;
+    absorbed += h->system.area[e] * (1.0 - h->system.reflectance[e].x) * h->irradiance[e].x;
+  }
+  EXPECT_NEAR(absorbed, emitted, 0.01 * emitted);
 }
 
 }  // namespace
