@@ -1,15 +1,9 @@
 #pragma once
-// Arbitrary output variables: the layers beside the beauty image that
-// compositing and denoisers take. They come from the same camera samples as
-// the image (the same seed, pixel and sample index give the same ray), traced
-// to their first hit by one pass of their own, so that no integrator carries
-// them and a render that asks for none pays nothing.
-//   alpha     filtered coverage: the fraction of a pixel's samples that hit geometry, in [0, 1]
-//   albedo    filtered mean of the first hit's reflectance: diffuse (textured) + mirror + transmission, at most 1
-//   normal    filtered mean of the first hit's unit shading normal, world space, on its front side
-//   depth     the nearest camera-space depth (distance from the eye along the view axis) among the
-//             pixel's samples, scene units; +inf where every sample missed
-//   variance  the estimated variance of the pixel's value (the film's weighted mean), per channel
+// The AOV layers (engine/aov_layers.h: which there are, what each holds) on
+// the CPU. They come from the same camera samples as the image (the same
+// seed, pixel and sample index give the same ray), traced to their first hit
+// by one pass of their own, so that no integrator carries them and a render
+// that asks for none pays nothing.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -17,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/aov_layers.h"
 #include "engine/image.h"
 #include "engine/status.h"
 #include "raytrace/film.h"
@@ -24,30 +19,6 @@
 namespace penumbra {
 
 struct RenderContext;
-
-enum class Aov : std::uint8_t { Alpha = 1, Albedo = 2, Normal = 4, Depth = 8, Variance = 16 };
-
-/// A set of AOVs, parsed from "albedo,normal,depth,variance,alpha".
-class AovSet {
- public:
-  AovSet() = default;
-  static Result<AovSet> parse(std::string_view list);
-  /// "alpha, albedo, normal, depth, variance", for messages and --help.
-  static std::string names();
-
-  bool has(Aov a) const { return (bits_ & std::uint8_t(a)) != 0; }
-  void add(Aov a) { bits_ |= std::uint8_t(a); }
-  bool empty() const { return bits_ == 0; }
-  /// Whether any layer needs the first-hit pass (all but variance do).
-  bool needsFirstHits() const { return (bits_ & ~std::uint8_t(Aov::Variance)) != 0; }
-  /// The set as one byte and back, for checkpoints; bits no AOV has are dropped.
-  std::uint8_t bits() const { return bits_; }
-  static AovSet fromBits(std::uint8_t bits);
-  bool operator==(const AovSet&) const = default;
-
- private:
-  std::uint8_t bits_ = 0;
-};
 
 /// One tile's AOV sums, kept like FilmTile's: in sample order, in double.
 class AovTile {
@@ -75,9 +46,5 @@ class AovTile {
   std::vector<DVec3> normal_;
   std::vector<float> depth_;
 };
-
-/// The empty layers of `aovs` for an image of the window's size, in a fixed
-/// order (alpha, albedo, normal, depth, variance).
-std::vector<ImageLayer> makeAovLayers(AovSet aovs, int width, int height);
 
 }  // namespace penumbra

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/aov_layers.h"
+
 namespace penumbra {
 
 void FilmTile::reset(const TileRect& rect) {
@@ -50,13 +52,8 @@ Rgb FilmTile::pixel(int x, int y) const {
 Rgb FilmTile::variance(int x, int y) const {
   if (squaredWeightSum_.empty()) return Rgb(0.0f);
   const std::size_t i = index(x, y);
-  const double w = weightSum_[i];
-  if (w == 0.0) return Rgb(0.0f);
-  const DVec3 mean = weightedSum_[i] / w;
-  // sum w^2 (L - m)^2 expanded, so that the mean need not be known while samples arrive.
-  const DVec3 spread =
-      squaredWeightedSquares_[i] - 2.0 * mean * squaredWeightedSum_[i] + mean * mean * squaredWeightSum_[i];
-  return Rgb(glm::max(spread, DVec3(0.0)) / (w * w));
+  return weightedMeanVariance(weightedSum_[i], weightSum_[i], squaredWeightedSquares_[i], squaredWeightedSum_[i],
+                              squaredWeightSum_[i]);
 }
 
 std::vector<TileRect> Film::tiles(int size) const {

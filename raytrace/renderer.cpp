@@ -45,10 +45,6 @@ double secondsSince(Clock::time_point start) { return std::chrono::duration<doub
 /// crowd out the image itself; such renders take their samples in one pass.
 constexpr std::size_t kMaxPassStateBytes = std::size_t(2) << 30;
 
-/// The most samples one pass takes: small enough that a time limit or a
-/// cancellation is met soon after it is reached.
-constexpr std::uint32_t kMaxPassSamples = 64;
-
 /// What each TBB thread sums over the tiles it renders.
 struct ThreadState {
   TileSums tile;  // reused tile after tile when the render is one pass
@@ -145,19 +141,6 @@ void TileSums::reset(const TileRect& rect, AovSet aovs) {
   if (aovs.has(Aov::Variance)) buffer.film.keepMoments();
   aov.reset(rect, aovs);
   samplesDone = 0;
-}
-
-std::vector<std::pair<std::uint32_t, std::uint32_t>> samplePasses(std::uint32_t samplesPerPixel) {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> passes;
-  std::uint32_t begin = 0, size = 1;
-  while (begin < samplesPerPixel) {
-    const std::uint32_t end = begin + std::min(size, samplesPerPixel - begin);
-    passes.emplace_back(begin, end);
-    begin = end;
-    // 1, 1, 2, 4, ...: after the first pass each doubles the samples so far.
-    if (passes.size() > 1) size = std::min(size * 2, kMaxPassSamples);
-  }
-  return passes;
 }
 
 namespace {

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "engine/cancel.h"
+#include "engine/completion.h"
 #include "engine/image.h"
+#include "engine/sample_passes.h"
 #include "engine/scene.h"
 #include "engine/settings.h"
 #include "engine/stats.h"
@@ -78,9 +80,6 @@ struct RenderOptions {
   const RenderState* resume = nullptr;
 };
 
-/// Why an image holds fewer samples than asked for.
-enum class Completion { Complete, TimeLimit, Cancelled };
-
 struct RenderOutput {
   Image image;  // linear radiance over the window, with the AOV layers asked for
   Stats stats;  // bvh.*, scene.*, render.*, rays.*, image.*, threads
@@ -96,11 +95,6 @@ struct RenderOutput {
   bool partial() const { return completion != Completion::Complete; }
 };
 
-/// The passes of a render in sample passes: [begin, end) ranges of sample
-/// indices covering [0, samplesPerPixel), doubling from 1 up to a cap, so
-/// that a whole image of a few samples comes first and a time limit or a
-/// cancellation is met within one pass.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> samplePasses(std::uint32_t samplesPerPixel);
 
 /// Renders the scene's camera view with options.settings.integrator. The
 /// same scene, settings and seed give a bit-identical image for any number of
