@@ -40,7 +40,7 @@ std::uint64_t OcclusionTracer::raysTraced() const { return 0; }
 Result<std::unique_ptr<OcclusionTracer>> OcclusionTracer::create(const GpuBvh&, int) { return Error{kNotCompiled}; }
 Status OcclusionTracer::traceAny(std::span<const Ray>, std::vector<std::uint8_t>&) { return Error{kNotCompiled}; }
 
-Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene&, int, std::uint32_t, std::uint32_t, std::uint32_t) {
+Result<std::unique_ptr<WavefrontWorker>> makeDeviceWorker(const WavefrontScene&, int, const WorkerSetup&) {
   return Error{std::string("--device cuda: ") + kNotCompiled + "; use --device cpu"};
 }
 

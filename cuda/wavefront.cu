@@ -114,21 +114,48 @@ class DeviceScene {
 
 }  // namespace
 
-Result<WavefrontRows> renderRowsOnDevice(const WavefrontScene& scene, int device, std::uint32_t y0, std::uint32_t y1,
-                                         std::uint32_t maxPathsPerWave) {
+namespace {
+
+/// A GPU with the scene uploaded once and its wave buffers, for every band
+/// and pass it takes; the calling thread's current device is set first,
+/// since each worker runs on threads of its own.
+class DeviceWorker final : public WavefrontWorker {
+ public:
+  DeviceWorker(int device, const WorkerSetup& setup) : device_(device), setup_(setup) {}
+  Status init(const WavefrontScene& scene) {
+    CUDA_CHECK(cudaSetDevice(device_));
+    if (Status s = scene_.upload(scene); !s) return s;
+    if (Status s = backend_.init(); !s) return s;
+    driver_ = std::make_unique<WavefrontDriver<DeviceBackend>>(backend_, scene_.view(), setup_);
+    return {};
+  }
+  Status run(WavefrontFilm& film, const SampleSpan& span, const WaveHooks& hooks) override {
+    CUDA_CHECK(cudaSetDevice(device_));
+    return driver_->run(film, span, hooks);
+  }
+  Status store() override {
+    CUDA_CHECK(cudaSetDevice(device_));
+    return driver_->store();
+  }
+  WavefrontFigures figures() const override { return driver_->figures(); }
+  std::string device() const override { return deviceDescription(device_); }
+
+ private:
+  int device_;
+  WorkerSetup setup_;
+  DeviceScene scene_;
+  DeviceBackend backend_;
+  std::unique_ptr<WavefrontDriver<DeviceBackend>> driver_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<WavefrontWorker>> makeDeviceWorker(const WavefrontScene& scene, int device,
+                                                          const WorkerSetup& setup) {
   if (device < 0 || device >= deviceCount()) return Error{"--device cuda: " + deviceDescription(device)};
-  CUDA_CHECK(cudaSetDevice(device));
-  WavefrontRows rows;
-  rows.y0 = y0;
-  rows.y1 = y1;
-  rows.device = deviceDescription(device);
-  DeviceScene deviceScene;
-  if (Status s = deviceScene.upload(scene); !s) return s.error();
-  DeviceBackend backend;
-  if (Status s = backend.init(); !s) return s.error();
-  WavefrontDriver<DeviceBackend> driver(backend, deviceScene.view(), y0, y1, maxPathsPerWave);
-  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return s.error();
-  return Result<WavefrontRows>(std::move(rows));
+  auto worker = std::make_unique<DeviceWorker>(device, setup);
+  if (Status s = worker->init(scene); !s) return s.error();
+  return std::unique_ptr<WavefrontWorker>(std::move(worker));
 }
 
 }  // namespace penumbra::cuda

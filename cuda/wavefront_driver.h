@@ -8,7 +8,7 @@
 // A Backend provides
 //   template <class T> using Buffer = ...;                 // grow-only storage
 //   template <class T> Status reserve(Buffer<T>&, std::size_t);
-//   template <class T> T* data(Buffer<T>&);
+//   template <class T> T* data(Buffer<T>&);                // null before anything was stored
 //   template <class T> Status copyIn(Buffer<T>&, const std::vector<T>&);
 //   template <class T> Status copyOut(Buffer<T>&, std::size_t, std::vector<T>&);
 //   template <class Stage> Status launch(const char* name, std::uint32_t count, const Stage&);
@@ -28,55 +28,75 @@ class WavefrontDriver {
   template <class T>
   using Buffer = typename Backend::template Buffer<T>;
 
-  WavefrontDriver(Backend& backend, const SceneView& scene, std::uint32_t y0, std::uint32_t y1,
-                  std::uint32_t maxPathsPerWave)
-      : be_(backend), scene_(scene), y0_(y0), pixels_((y1 - y0) * scene.width),
-        maxPaths_(std::max(maxPathsPerWave, 1u)) {}
+  WavefrontDriver(Backend& backend, const SceneView& scene, const WorkerSetup& setup)
+      : be_(backend), scene_(scene), maxPaths_(std::max(setup.maxPathsPerWave, 1u)) {}
 
-  /// Every sample of every pixel of the rows; the film sums land in `out`.
-  Status run(int adaptiveRounds, float adaptiveThreshold, WavefrontRows& out) {
-    const std::uint32_t spp = scene_.samplesPerPixel;
-    if (Status s = be_.copyIn(weightedSum_, std::vector<DVec3>(pixels_, DVec3(0.0))); !s) return s;
-    if (Status s = be_.copyIn(weightSum_, std::vector<double>(pixels_, 0.0)); !s) return s;
-    if (Status s = be_.copyIn(low_, std::vector<float>(pixels_, kInfinity)); !s) return s;
-    if (Status s = be_.copyIn(high_, std::vector<float>(pixels_, 0.0f)); !s) return s;
-    if (Status s = be_.copyIn(rejected_, std::vector<std::uint32_t>(pixels_, 0u)); !s) return s;
-    if (Status s = runSamples(0, spp, false); !s) return s;
-    if (adaptiveRounds > 1) {
-      // raytrace/whitted.cpp: Mitchell's contrast of the first round decides.
-      std::vector<float> lo, hi;
-      if (Status s = be_.copyOut(low_, pixels_, lo); !s) return s;
-      if (Status s = be_.copyOut(high_, pixels_, hi); !s) return s;
-      std::vector<std::uint8_t> refine(pixels_, 0);
-      std::uint64_t count = 0;
-      for (std::uint32_t p = 0; p < pixels_; ++p) {
-        refine[p] = hi[p] > 0.0f && (hi[p] - lo[p]) / (hi[p] + lo[p]) > adaptiveThreshold ? 1 : 0;
-        count += refine[p];
-      }
-      out.figures.adaptivePixels += count;
-      if (count > 0) {
-        if (Status s = be_.copyIn(refine_, refine); !s) return s;
-        if (Status s = runSamples(spp, spp * std::uint32_t(adaptiveRounds), true); !s) return s;
-      }
+  /// WavefrontWorker::run: a wave covers whole samples of every pixel of the
+  /// film's rows, as many as fit; `hooks.stop` is asked between waves.
+  Status run(WavefrontFilm& film, const SampleSpan& span, const WaveHooks& hooks) {
+    if (resident_ != &film) {
+      if (Status s = store(); !s) return s;
+      if (Status s = load(film); !s) return s;
     }
-    std::vector<std::uint32_t> rejected;
-    if (Status s = be_.copyOut(weightedSum_, pixels_, out.weightedSum); !s) return s;
-    if (Status s = be_.copyOut(weightSum_, pixels_, out.weightSum); !s) return s;
-    if (Status s = be_.copyOut(rejected_, pixels_, rejected); !s) return s;
-    for (std::uint32_t r : rejected) figures_.rejectedSamples += r;
-    figures_.stageMs = be_.stageMs;
-    figures_.adaptivePixels = out.figures.adaptivePixels;
-    out.figures = figures_;
+    std::uint64_t taken = pixels_;
+    if (span.refine) {
+      if (Status s = be_.copyIn(refine_, film.refine); !s) return s;
+      taken = std::uint64_t(std::count(film.refine.begin(), film.refine.end(), std::uint8_t(1)));
+    }
+    const std::uint32_t perWave = std::max(1u, maxPaths_ / std::max(pixels_, 1u));
+    for (std::uint32_t s = span.first; s < span.last; s += perWave) {
+      if (hooks.stop && hooks.stop()) return {};
+      const WaveShape wave{film.y0,
+                           pixels_,
+                           s,
+                           std::min(perWave, span.last - s),
+                           span.refine ? be_.data(refine_) : nullptr,
+                           span.refine ? 0u : 1u};
+      if (Status st = runWave(wave); !st) return st;
+      const std::uint32_t end = wave.firstSample + wave.samples;
+      if (span.refine) film.refineDone = end - span.first;
+      else film.samplesDone = end;
+      if (hooks.done) hooks.done(std::uint64_t(wave.samples) * taken);
+    }
     return {};
   }
 
+  /// WavefrontWorker::store.
+  Status store() {
+    if (!resident_) return {};
+    WavefrontFilm& f = *resident_;
+    resident_ = nullptr;
+    const std::size_t n = f.pixels();
+    const auto out = [&](auto& buffer, auto& host) { return host.empty() ? Status{} : be_.copyOut(buffer, n, host); };
+    for (Status s : {out(weightedSum_, f.weightedSum), out(weightSum_, f.weightSum), out(low_, f.low),
+                     out(high_, f.high), out(rejected_, f.rejected),
+                     out(squaredWeightedSquares_, f.squaredWeightedSquares),
+                     out(squaredWeightedSum_, f.squaredWeightedSum), out(squaredWeightSum_, f.squaredWeightSum),
+                     out(firstHitWeight_, f.firstHitWeight), out(coverage_, f.coverage), out(albedo_, f.albedo),
+                     out(normal_, f.normal), out(depth_, f.depth)})
+      if (!s) return s;
+    return {};
+  }
+
+  const WavefrontFigures& figures() {
+    figures_.stageMs = be_.stageMs;
+    return figures_;
+  }
+
  private:
-  Status runSamples(std::uint32_t first, std::uint32_t last, bool refine) {
-    const std::uint32_t perWave = std::max(1u, maxPaths_ / std::max(pixels_, 1u));
-    for (std::uint32_t s = first; s < last; s += perWave) {
-      const WaveShape wave{y0_, pixels_, s, std::min(perWave, last - s), refine ? be_.data(refine_) : nullptr};
-      if (Status st = runWave(wave); !st) return st;
-    }
+  Status load(WavefrontFilm& f) {
+    pixels_ = std::uint32_t(f.pixels());
+    const auto in = [&](auto& buffer, const auto& host) { return host.empty() ? Status{} : be_.copyIn(buffer, host); };
+    for (Status s : {in(weightedSum_, f.weightedSum), in(weightSum_, f.weightSum), in(low_, f.low),
+                     in(high_, f.high), in(rejected_, f.rejected),
+                     in(squaredWeightedSquares_, f.squaredWeightedSquares),
+                     in(squaredWeightedSum_, f.squaredWeightedSum), in(squaredWeightSum_, f.squaredWeightSum),
+                     in(firstHitWeight_, f.firstHitWeight), in(coverage_, f.coverage), in(albedo_, f.albedo),
+                     in(normal_, f.normal), in(depth_, f.depth)})
+      if (!s) return s;
+    moments_ = !f.squaredWeightSum.empty();
+    firstHits_ = !f.firstHitWeight.empty();
+    resident_ = &f;
     return {};
   }
 
@@ -99,6 +119,25 @@ class WavefrontDriver {
   Status level(std::vector<Buffer<T>>& buffers, std::size_t d, std::size_t count) {
     if (buffers.size() <= d) buffers.resize(d + 1);
     return be_.reserve(buffers[d], std::max<std::size_t>(count, 1));
+  }
+
+  AccumulateSamples accumulateStage(const WaveShape& wave, int levels) {
+    AccumulateSamples a{scene_, wave, be_.data(paths_), be_.data(nodeTable_), be_.data(resultTable_), levels,
+                        be_.data(weightedSum_), be_.data(weightSum_), be_.data(low_), be_.data(high_),
+                        be_.data(rejected_)};
+    if (moments_) {
+      a.squaredWeightedSquares = be_.data(squaredWeightedSquares_);
+      a.squaredWeightedSum = be_.data(squaredWeightedSum_);
+      a.squaredWeightSum = be_.data(squaredWeightSum_);
+    }
+    if (firstHits_ && wave.firstHits) {
+      a.firstHitWeight = be_.data(firstHitWeight_);
+      a.coverage = be_.data(coverage_);
+      a.albedo = be_.data(albedo_);
+      a.normal = be_.data(normal_);
+      a.depth = be_.data(depth_);
+    }
+    return a;
   }
 
   Status runWave(const WaveShape& wave) {
@@ -181,13 +220,7 @@ class WavefrontDriver {
 
     if (Status s = be_.copyIn(nodeTable_, nodeTable); !s) return s;
     if (Status s = be_.copyIn(resultTable_, resultTable); !s) return s;
-    if (Status s = be_.launch("accumulate", wave.pixels,
-                              AccumulateSamples{scene_, wave, be_.data(paths_), be_.data(nodeTable_),
-                                                be_.data(resultTable_), int(levels), be_.data(weightedSum_),
-                                                be_.data(weightSum_), be_.data(low_), be_.data(high_),
-                                                be_.data(rejected_)});
-        !s)
-      return s;
+    if (Status s = be_.launch("accumulate", wave.pixels, accumulateStage(wave, int(levels))); !s) return s;
     if (Status s = readCounters(); !s) return s;
     figures_.shadowRays += counterValues_[kShadowCrossings];
     figures_.cutByDepth += counterValues_[kCutByDepth];
@@ -197,7 +230,10 @@ class WavefrontDriver {
 
   Backend& be_;
   SceneView scene_;
-  std::uint32_t y0_, pixels_, maxPaths_;
+  std::uint32_t maxPaths_;
+  std::uint32_t pixels_ = 0;             // of the resident film
+  WavefrontFilm* resident_ = nullptr;    // whose sums the buffers below hold
+  bool moments_ = false, firstHits_ = false;
   WavefrontFigures figures_;
   std::array<std::uint32_t, kWaveCounterCount> counterValues_{};
 
@@ -210,10 +246,16 @@ class WavefrontDriver {
   Buffer<ShadowItem> shadows_;
   Buffer<NodeRecord*> nodeTable_;
   Buffer<Rgb*> resultTable_;
+  // The resident film's sums.
   Buffer<DVec3> weightedSum_;
   Buffer<double> weightSum_;
   Buffer<float> low_, high_;
   Buffer<std::uint32_t> rejected_;
+  Buffer<DVec3> squaredWeightedSquares_, squaredWeightedSum_;
+  Buffer<double> squaredWeightSum_;
+  Buffer<double> firstHitWeight_, coverage_;
+  Buffer<DVec3> albedo_, normal_;
+  Buffer<float> depth_;
   Buffer<std::uint8_t> refine_;
 };
 

@@ -1,12 +1,12 @@
 // The host backend of the wavefront renderer (the stages of
 // cuda/wavefront_stages.h in plain loops on this thread), and renderOnGpu,
-// which flattens the scene, runs a backend over the image's rows and turns
-// the film sums and figures into the image and the stats.
+// which flattens the scene, runs the sample passes over the image's row
+// bands on the workers, stops where it is asked to, and turns the film sums
+// and figures into the image, its layers and the stats.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 
@@ -14,6 +14,8 @@
 #include "cuda/jacobi.h"
 #include "cuda/wavefront.h"
 #include "cuda/wavefront_driver.h"
+#include "engine/progress.h"
+#include "engine/sample_passes.h"
 
 namespace penumbra::cuda {
 
@@ -57,97 +59,245 @@ class HostBackend {
   std::map<std::string, double> stageMs;
 };
 
+class HostWorker final : public WavefrontWorker {
+ public:
+  HostWorker(const WavefrontScene& scene, const WorkerSetup& setup) : driver_(backend_, hostView(scene), setup) {}
+  Status run(WavefrontFilm& film, const SampleSpan& span, const WaveHooks& hooks) override {
+    return driver_.run(film, span, hooks);
+  }
+  Status store() override { return driver_.store(); }
+  WavefrontFigures figures() const override { return driver_.figures(); }
+  std::string device() const override { return "host (the wavefront stages on one CPU thread)"; }
+
+ private:
+  HostBackend backend_;
+  mutable WavefrontDriver<HostBackend> driver_;
+};
+
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 double mraysPerSecond(std::uint64_t rays, double ms) { return ms > 0.0 ? double(rays) / (ms * 1e3) : 0.0; }
 
-}  // namespace
-
-Result<WavefrontRows> renderRowsOnHost(const WavefrontScene& scene, std::uint32_t y0, std::uint32_t y1,
-                                       std::uint32_t maxPathsPerWave) {
-  HostBackend backend;
-  WavefrontDriver<HostBackend> driver(backend, hostView(scene), y0, y1, maxPathsPerWave);
-  WavefrontRows rows;
-  rows.y0 = y0;
-  rows.y1 = y1;
-  rows.device = "host (the wavefront stages on one CPU thread)";
-  if (Status s = driver.run(scene.adaptiveRounds, scene.adaptiveThreshold, rows); !s) return s.error();
-  return Result<WavefrontRows>(std::move(rows));
-}
-
-namespace {
-
-/// Adds one band's figures to the run's: counts and kernel times sum (so
+/// Adds one worker's figures to the run's: counts and kernel times sum (so
 /// per-kind rates over several GPUs are per GPU-second).
 void accumulate(WavefrontFigures& total, const WavefrontFigures& f) {
   total.primaryRays += f.primaryRays;
   total.shadowRays += f.shadowRays;
   total.secondaryRays += f.secondaryRays;
-  total.rejectedSamples += f.rejectedSamples;
-  total.adaptivePixels += f.adaptivePixels;
   total.cutByDepth += f.cutByDepth;
   total.cutByWeight += f.cutByWeight;
   total.waves += f.waves;
   for (const auto& [stage, ms] : f.stageMs) total.stageMs[stage] += ms;
 }
 
-/// The image's rows shared out dynamically: each worker (a GPU, or a host
-/// thread) takes the next band from a shared counter until none is left.
-/// With one worker the whole image is one band, as before; with N, 4N bands
-/// balance uneven rows at the cost of one scene upload per band.
-Result<WavefrontRows> renderBands(const WavefrontScene& flat, const GpuRenderOptions& options,
-                                  const std::vector<int>& devices) {
-  const std::uint32_t height = flat.settings.height;
-  const std::uint32_t workers = std::uint32_t(devices.size());
-  const std::uint32_t bands = std::min(height, workers == 1 ? 1u : 4u * workers);
-  const std::uint32_t rowsPerBand = (height + bands - 1) / bands;
+/// What the passes over the bands leave.
+struct BandsDone {
+  std::vector<WavefrontFilm> films;  // by band, top to bottom
+  WavefrontFigures figures;
+  std::string device;
+  Completion completion = Completion::Complete;
+  std::uint64_t adaptivePixels = 0;
+  double seconds = 0.0;
+};
 
-  std::vector<std::optional<WavefrontRows>> done(bands);
-  std::atomic<std::uint32_t> next{0};
-  std::mutex failureLock;
-  std::string failure;
-  auto work = [&](int device) {
-    for (std::uint32_t band = next++; band < bands; band = next++) {
-      const std::uint32_t y0 = band * rowsPerBand, y1 = std::min(height, y0 + rowsPerBand);
-      if (y0 >= y1) continue;
-      Result<WavefrontRows> rows = options.backend == GpuBackend::Host
-                                       ? renderRowsOnHost(flat, y0, y1, options.maxPathsPerWave)
-                                       : renderRowsOnDevice(flat, device, y0, y1, options.maxPathsPerWave);
-      if (!rows) {
-        std::lock_guard<std::mutex> lock(failureLock);
-        if (failure.empty()) failure = rows.error().message;
-        next = bands;  // the others stop after their current band
-        return;
-      }
-      done[band] = std::move(rows.value());
+/// Runs `body(worker)` on every worker at once, one thread each (none with
+/// one worker); the first failure is kept and the others stop early.
+class WorkerPool {
+ public:
+  explicit WorkerPool(std::size_t count) : workers_(count) {}
+  std::vector<std::unique_ptr<WavefrontWorker>>& workers() { return workers_; }
+  bool failed() const { return failed_.load(); }
+  void fail(const std::string& message) {
+    std::lock_guard<std::mutex> lock(lock_);
+    if (failure_.empty()) failure_ = message;
+    failed_ = true;
+  }
+  const std::string& failure() const { return failure_; }
+
+  template <class Body>
+  void each(Body&& body) {
+    if (workers_.size() == 1) {
+      body(std::size_t(0));
+      return;
     }
-  };
-  if (workers == 1) {
-    work(devices[0]);
-  } else {
     std::vector<std::thread> threads;
-    for (int device : devices) threads.emplace_back(work, device);
+    for (std::size_t w = 0; w < workers_.size(); ++w) threads.emplace_back([&body, w] { body(w); });
     for (std::thread& t : threads) t.join();
   }
-  if (!failure.empty()) return Error{failure};
 
-  WavefrontRows all;
-  all.y0 = 0;
-  all.y1 = height;
-  all.weightedSum.reserve(std::size_t(flat.settings.width) * height);
-  all.weightSum.reserve(std::size_t(flat.settings.width) * height);
-  for (std::optional<WavefrontRows>& band : done) {
-    if (!band) continue;
-    all.weightedSum.insert(all.weightedSum.end(), band->weightedSum.begin(), band->weightedSum.end());
-    all.weightSum.insert(all.weightSum.end(), band->weightSum.begin(), band->weightSum.end());
-    accumulate(all.figures, band->figures);
-    if (all.device.empty()) all.device = band->device;
+ private:
+  std::vector<std::unique_ptr<WavefrontWorker>> workers_;
+  std::atomic<bool> failed_{false};
+  std::mutex lock_;
+  std::string failure_;
+};
+
+/// The sample passes of raytrace's render() over the image's rows. Each pass
+/// shares the row bands out dynamically: a worker (a GPU, or a host thread)
+/// takes the next band from a shared counter until none is left. With one
+/// worker the whole image is one band, whose sums stay on the GPU from pass
+/// to pass; with N, 4N bands balance uneven rows, and each band's sums go to
+/// the host after each of its runs, since the next pass may give it to
+/// another worker. A cancellation stops every worker before its next wave,
+/// a time limit after the pass that reaches it; a pixel keeps every wave it
+/// took, so the sums hold samples [0, n) of every pixel of a band.
+Result<BandsDone> renderBands(const WavefrontScene& flat, const GpuRenderOptions& options,
+                              const std::vector<int>& devices) {
+  const std::uint32_t width = flat.settings.width, height = flat.settings.height;
+  const std::uint32_t spp = flat.settings.samplesPerPixel;
+  const std::uint32_t workerCount = std::uint32_t(devices.size());
+  const std::uint32_t bands = std::min(height, workerCount == 1 ? 1u : 4u * workerCount);
+  const std::uint32_t rowsPerBand = (height + bands - 1) / bands;
+  const WorkerSetup setup{options.maxPathsPerWave, options.aovs.has(Aov::Variance), options.aovs.needsFirstHits()};
+
+  BandsDone out;
+  for (std::uint32_t y0 = 0; y0 < height; y0 += rowsPerBand)
+    out.films.emplace_back(y0, std::min(height, y0 + rowsPerBand), width, setup.moments, setup.firstHits);
+
+  // Adaptive sampling takes its first round in one pass, as raytrace's
+  // Whitted does (its tiles decide which pixels to refine from the whole round).
+  const bool adaptive = flat.adaptiveRounds > 1;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> passes =
+      adaptive ? std::vector<std::pair<std::uint32_t, std::uint32_t>>{{0, spp}} : samplePasses(spp);
+  if (options.maxPasses > 0 && options.maxPasses < passes.size()) passes.resize(options.maxPasses);
+  const std::uint32_t extra = adaptive ? spp * std::uint32_t(flat.adaptiveRounds - 1) : 0u;
+
+  const std::uint64_t pixels = std::uint64_t(width) * height;
+  const std::uint64_t total = pixels * (std::uint64_t(spp) + extra);
+  Progress progress("render", total, "samples", options.showProgress);
+  std::atomic<std::uint64_t> samplesDone{0};
+  const auto advance = [&](std::uint64_t samples) {
+    progress.advance(samples);
+    const std::uint64_t done = samplesDone.fetch_add(samples) + samples;
+    if (options.onProgress) options.onProgress(done, total);
+  };
+
+  WorkerPool pool(devices.size());
+  pool.each([&](std::size_t w) {
+    Result<std::unique_ptr<WavefrontWorker>> made = options.backend == GpuBackend::Host
+                                                        ? makeHostWorker(flat, setup)
+                                                        : makeDeviceWorker(flat, devices[w], setup);
+    if (!made) return pool.fail(made.error().message);
+    pool.workers()[w] = std::move(made.value());
+  });
+  if (pool.failed()) return Error{pool.failure()};
+
+  const auto cancelled = [&] { return options.cancel && options.cancel->requested(); };
+  const WaveHooks hooks{[&] { return pool.failed() || cancelled(); }, advance};
+  const auto runPass = [&](const SampleSpan& span) {
+    std::atomic<std::uint32_t> next{0};
+    pool.each([&](std::size_t w) {
+      WavefrontWorker& worker = *pool.workers()[w];
+      for (std::uint32_t band = next++; band < out.films.size() && !hooks.stop(); band = next++) {
+        WavefrontFilm& film = out.films[band];
+        if (span.refine && std::find(film.refine.begin(), film.refine.end(), 1) == film.refine.end()) continue;
+        Status s = worker.run(film, span, hooks);
+        if (s && workerCount > 1) s = worker.store();
+        if (!s) return pool.fail(s.message());
+      }
+    });
+  };
+  const auto storeAll = [&] {
+    pool.each([&](std::size_t w) {
+      if (Status s = pool.workers()[w]->store(); !s) pool.fail(s.message());
+    });
+  };
+
+  const Clock::time_point start = Clock::now();
+  for (const auto& [first, last] : passes) {
+    runPass(SampleSpan{first, last, false});
+    if (pool.failed()) return Error{pool.failure()};
+    if (std::any_of(out.films.begin(), out.films.end(), [&](const WavefrontFilm& f) { return f.samplesDone < last; })) {
+      out.completion = Completion::Cancelled;
+      break;
+    }
+    if (options.timeLimitSeconds > 0.0 && last < spp && secondsSince(start) >= options.timeLimitSeconds) {
+      out.completion = Completion::TimeLimit;
+      break;
+    }
   }
-  if (workers > 1) all.device = std::to_string(workers) + " x " + all.device;
-  return Result<WavefrontRows>(std::move(all));
+  storeAll();
+  if (pool.failed()) return Error{pool.failure()};
+  if (adaptive && out.completion == Completion::Complete && passes.back().second == spp) {
+    // raytrace/whitted.cpp: Mitchell's contrast of the first round decides.
+    std::uint64_t kept = 0;
+    for (WavefrontFilm& film : out.films)
+      for (std::size_t p = 0; p < film.pixels(); ++p) {
+        const float lo = film.low[p], hi = film.high[p];
+        film.refine[p] = hi > 0.0f && (hi - lo) / (hi + lo) > flat.adaptiveThreshold ? 1 : 0;
+        out.adaptivePixels += film.refine[p];
+        kept += 1 - film.refine[p];
+      }
+    advance(kept * extra);  // the pixels that take no extra samples are done with them
+    if (out.adaptivePixels > 0) {
+      runPass(SampleSpan{spp, spp + extra, true});
+      storeAll();
+      if (pool.failed()) return Error{pool.failure()};
+      if (std::any_of(out.films.begin(), out.films.end(), [&](const WavefrontFilm& f) {
+            return f.refineDone < extra && std::find(f.refine.begin(), f.refine.end(), 1) != f.refine.end();
+          }))
+        out.completion = Completion::Cancelled;
+    }
+  }
+  out.seconds = secondsSince(start);
+  progress.finish();
+  for (const std::unique_ptr<WavefrontWorker>& worker : pool.workers()) accumulate(out.figures, worker->figures());
+  out.device = pool.workers()[0]->device();
+  if (workerCount > 1) out.device = std::to_string(workerCount) + " x " + out.device;
+  return Result<BandsDone>(std::move(out));
+}
+
+/// The film's pixels and layers into the image's rows.
+void resolve(const WavefrontFilm& film, std::uint32_t width, Image& image) {
+  const bool moments = !film.squaredWeightSum.empty(), firstHits = !film.firstHitWeight.empty();
+  for (std::size_t i = 0; i < film.pixels(); ++i) {
+    const std::size_t at = std::size_t(film.y0) * width + i;
+    image.pixels[at] = film.weightSum[i] == 0.0 ? Rgb(0.0f) : Rgb(film.weightedSum[i] / film.weightSum[i]);
+    if (image.layers.empty()) continue;
+    AovPixel aov;
+    if (firstHits) {
+      aov.firstHitWeight = film.firstHitWeight[i];
+      aov.coverage = film.coverage[i];
+      aov.albedo = film.albedo[i];
+      aov.normal = film.normal[i];
+      aov.depth = film.depth[i];
+    }
+    if (moments)
+      aov.variance = weightedMeanVariance(film.weightedSum[i], film.weightSum[i], film.squaredWeightedSquares[i],
+                                          film.squaredWeightedSum[i], film.squaredWeightSum[i]);
+    writeAovPixel(image.layers, at, aov);
+  }
 }
 
 }  // namespace
+
+WavefrontFilm::WavefrontFilm(std::uint32_t first, std::uint32_t last, std::uint32_t width, bool moments,
+                             bool firstHits)
+    : y0(first), y1(last) {
+  const std::size_t n = std::size_t(last - first) * width;
+  weightedSum.assign(n, DVec3(0.0));
+  weightSum.assign(n, 0.0);
+  low.assign(n, kInfinity);
+  high.assign(n, 0.0f);
+  rejected.assign(n, 0u);
+  refine.assign(n, 0);
+  if (moments) {
+    squaredWeightedSquares.assign(n, DVec3(0.0));
+    squaredWeightedSum.assign(n, DVec3(0.0));
+    squaredWeightSum.assign(n, 0.0);
+  }
+  if (firstHits) {
+    firstHitWeight.assign(n, 0.0);
+    coverage.assign(n, 0.0);
+    albedo.assign(n, DVec3(0.0));
+    normal.assign(n, DVec3(0.0));
+    depth.assign(n, kInfinity);
+  }
+}
+
+Result<std::unique_ptr<WavefrontWorker>> makeHostWorker(const WavefrontScene& scene, const WorkerSetup& setup) {
+  return std::unique_ptr<WavefrontWorker>(std::make_unique<HostWorker>(scene, setup));
+}
 
 Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& settings,
                                     const GpuRenderOptions& options) {
@@ -168,22 +318,28 @@ Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& se
   const WavefrontScene& flat = prepared.value();
   const double buildSeconds = secondsSince(buildStart);
 
-  const std::uint32_t height = flat.settings.height;
-  const Clock::time_point renderStart = Clock::now();
-  Result<WavefrontRows> rendered = renderBands(flat, options, devices);
+  const std::uint32_t width = flat.settings.width, height = flat.settings.height;
+  Result<BandsDone> rendered = renderBands(flat, options, devices);
   if (!rendered) return rendered.error();
-  const double renderSeconds = secondsSince(renderStart);
-  const WavefrontRows& rows = rendered.value();
-  const WavefrontFigures& f = rows.figures;
+  const BandsDone& done = rendered.value();
+  const WavefrontFigures& f = done.figures;
 
   GpuRenderOutput out;
-  out.image = Image(int(flat.settings.width), int(height));
-  for (std::size_t i = 0; i < rows.weightSum.size(); ++i)
-    out.image.pixels[std::size_t(rows.y0) * flat.settings.width + i] =
-        rows.weightSum[i] == 0.0 ? Rgb(0.0f) : Rgb(rows.weightedSum[i] / rows.weightSum[i]);
+  out.image = Image(int(width), int(height));
+  out.image.layers = makeAovLayers(options.aovs, int(width), int(height));
+  std::uint64_t rejected = 0;
+  out.samplesAll = flat.settings.samplesPerPixel;
+  out.samplesMost = 0;
+  for (const WavefrontFilm& film : done.films) {
+    resolve(film, width, out.image);
+    for (std::uint32_t r : film.rejected) rejected += r;
+    out.samplesAll = std::min(out.samplesAll, film.samplesDone);
+    out.samplesMost = std::max(out.samplesMost, film.samplesDone);
+  }
+  out.completion = done.completion;
 
   Stats& st = out.stats;
-  st.set("device", rows.device);
+  st.set("device", done.device);
   st.set("gpu.backend", std::string(options.backend == GpuBackend::Host ? "host" : "cuda"));
   st.set("gpu.count", std::int64_t(devices.size()));
   st.set("bvh.build_seconds", buildSeconds);
@@ -193,11 +349,14 @@ Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& se
   st.set("scene.shapes", std::int64_t(flat.shapes.size()));
   st.set("scene.area_lights", std::int64_t(flat.emitters.size()));
   st.set("render.integrator", settings.integrator);
-  st.set("render.seconds", renderSeconds);
+  st.set("render.seconds", done.seconds);
   st.set("render.spp", std::int64_t(flat.settings.samplesPerPixel));
+  st.set("render.samples_done", std::int64_t(out.samplesAll));
+  if (out.partial())
+    st.set("render.partial", std::string(out.completion == Completion::Cancelled ? "cancelled" : "time limit"));
   st.set("render.waves", std::int64_t(f.waves));
-  st.set("render.rejected_samples", std::int64_t(f.rejectedSamples));
-  if (flat.adaptiveRounds > 1) st.set("render.adaptive_pixels", std::int64_t(f.adaptivePixels));
+  st.set("render.rejected_samples", std::int64_t(rejected));
+  if (flat.adaptiveRounds > 1) st.set("render.adaptive_pixels", std::int64_t(done.adaptivePixels));
   double kernelMs = 0.0;
   for (const auto& [stage, ms] : f.stageMs) {
     st.set("gpu.kernel_ms." + stage, ms);
@@ -216,12 +375,12 @@ Result<GpuRenderOutput> renderOnGpu(const Scene& scene, const RenderSettings& se
   st.set("rays.primary_mrays_per_second", mraysPerSecond(f.primaryRays, stageMs("trace_primary")));
   st.set("rays.shadow_mrays_per_second", mraysPerSecond(f.shadowRays, stageMs("trace_shadow")));
   st.set("rays.secondary_mrays_per_second", mraysPerSecond(f.secondaryRays, stageMs("trace_secondary")));
-  st.set("rays.mrays_per_second", renderSeconds > 0.0 ? double(total) / renderSeconds * 1e-6 : 0.0);
+  st.set("rays.mrays_per_second", done.seconds > 0.0 ? double(total) / done.seconds * 1e-6 : 0.0);
   if (flat.settings.integrator == WfIntegrator::Whitted) {
     st.set("ray_tree.cut_by_depth", std::int64_t(f.cutByDepth));
     st.set("ray_tree.cut_by_weight", std::int64_t(f.cutByWeight));
   }
-  st.set("image.width", std::int64_t(flat.settings.width));
+  st.set("image.width", std::int64_t(width));
   st.set("image.height", std::int64_t(height));
   return Result<GpuRenderOutput>(std::move(out));
 }

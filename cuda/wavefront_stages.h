@@ -21,6 +21,7 @@
 // The tree's rules (children, shadow rays, transparent shadows) are
 // shading/whitted_tree.h's, shared with raytrace/whitted.cpp.
 #include "cuda/wavefront_view.h"
+#include "engine/aov_layers.h"
 #include "shading/media_stack.h"
 #include "shading/whitted_tree.h"
 
@@ -68,7 +69,7 @@ struct RayItem {
   MediaStack media;
 };
 
-enum NodeFlags : std::uint32_t { kNodeHit = 1, kNodeLit = 2, kNodeEmits = 4 };
+enum NodeFlags : std::uint32_t { kNodeHit = 1, kNodeLit = 2, kNodeEmits = 4, kNodeFront = 8 };
 
 /// A traced tree node: what shading found, and its children in the next level.
 struct NodeRecord {
@@ -100,6 +101,7 @@ struct WaveShape {
   std::uint32_t firstSample;
   std::uint32_t samples;      // in this wave
   const std::uint8_t* refine; // per pixel: take the sample (adaptive rounds); null = every pixel
+  std::uint32_t firstHits;    // 1: the samples count for the first-hit AOVs (not adaptive sampling's extra ones)
 };
 
 // ---------------------------------------------------------------- stages
@@ -189,6 +191,7 @@ struct ShadeNodes {
     }
     const float side = h.frontFace ? 1.0f : -1.0f;
     node.flags = kNodeHit;
+    if (h.frontFace) node.flags |= kNodeFront;
     if (h.frontFace && m.isEmissive()) node.flags |= kNodeEmits;
     // raycast lights every hit; whitted only diffuse or glossy surfaces.
     if (!whitted || m.hasDiffuse() || m.hasSpecular()) node.flags |= kNodeLit;
@@ -324,7 +327,8 @@ struct TraceShadowRays {
 };
 
 /// Per pixel: each of the wave's samples summed over its tree in the CPU's
-/// depth-first order, then added to the film in order of the sample index.
+/// depth-first order, then added to the film in order of the sample index,
+/// with raytrace's FilmTile::addSample and AovTile::addSamples's sums.
 struct AccumulateSamples {
   SceneView scene;
   WaveShape wave;
@@ -337,6 +341,30 @@ struct AccumulateSamples {
   float* lowLuminance;         // per pixel, over the first round (adaptive sampling)
   float* highLuminance;
   std::uint32_t* rejected;     // per pixel: samples with NaN or infinite radiance or weight
+  // The variance AOV's sums w^2 L^2, w^2 L, w^2; null when not asked for.
+  DVec3* squaredWeightedSquares = nullptr;
+  DVec3* squaredWeightedSum = nullptr;
+  double* squaredWeightSum = nullptr;
+  // The first-hit AOVs' sums (engine/aov_layers.h); null when not asked for or in adaptive sampling's extra round.
+  double* firstHitWeight = nullptr;
+  double* coverage = nullptr;
+  DVec3* albedo = nullptr;
+  DVec3* normal = nullptr;
+  float* depth = nullptr;
+
+  /// The camera ray's first hit, as raytrace/aov.cpp sums it: every sample
+  /// with a finite filter weight counts, whatever its radiance.
+  PN_HOST_DEVICE void addFirstHit(std::uint32_t p, const PathState& path) const {
+    if (!std::isfinite(path.filterWeight)) return;
+    const double w = double(path.filterWeight);
+    firstHitWeight[p] += w;
+    const NodeRecord& n = levels[0][path.root];
+    if (!(n.flags & kNodeHit)) return;
+    coverage[p] += w;
+    albedo[p] += w * DVec3(aovAlbedo(scene.materials[n.material], n.diffuse));
+    normal[p] += w * DVec3((n.flags & kNodeFront) ? n.n : -n.n);  // the front side, as the shading normal was
+    depth[p] = glm::min(depth[p], glm::dot(n.p - scene.camera.eye, -scene.camera.back));
+  }
 
   PN_HOST_DEVICE Rgb raycastRadiance(std::uint32_t root) const {
     const NodeRecord& n = levels[0][root];
@@ -383,6 +411,7 @@ struct AccumulateSamples {
     for (std::uint32_t j = 0; j < wave.samples; ++j) {
       const PathState& path = paths[j * wave.pixels + p];
       if (path.root == kNoIndex) continue;
+      if (firstHitWeight) addFirstHit(p, path);
       const Rgb radiance =
           scene.integrator == WfIntegrator::Whitted ? whittedRadiance(path.root) : raycastRadiance(path.root);
       const float lum = luminance(radiance);
@@ -394,6 +423,12 @@ struct AccumulateSamples {
       }
       weightedSum[p] += DVec3(radiance) * double(path.filterWeight);
       weightSum[p] += double(path.filterWeight);
+      if (squaredWeightSum) {
+        const double w2 = double(path.filterWeight) * double(path.filterWeight);
+        squaredWeightedSquares[p] += w2 * DVec3(radiance) * DVec3(radiance);
+        squaredWeightedSum[p] += w2 * DVec3(radiance);
+        squaredWeightSum[p] += w2;
+      }
     }
   }
 };

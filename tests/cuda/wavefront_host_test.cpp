@@ -6,6 +6,7 @@
 #include "cuda/device.h"
 #include "cuda/wavefront.h"
 #include "wavefront_reference.h"
+#include "wavefront_stops.h"
 
 namespace penumbra::cuda {
 namespace {
@@ -175,6 +176,49 @@ TEST(WavefrontHost, RowBandsOverSeveralWorkersGiveTheImageOfOne) {
   EXPECT_EQ(one.value().image.pixels, split.value().image.pixels);
   for (const char* kind : {"rays.primary", "rays.shadow", "rays.secondary"})
     EXPECT_EQ(one.value().stats.number(kind), split.value().stats.number(kind)) << kind;
+}
+
+}  // namespace
+}  // namespace penumbra::cuda
+
+namespace penumbra::cuda {
+namespace {
+
+// Stopping between waves, progress and the AOV layers (tests/cuda/wavefront_stops.h);
+// the device runs the same checks in wavefront_test.cpp.
+TEST(WavefrontHost, ProgressRisesToOne) { expectProgressReachesOne(hostBackend(), 0.0f); }
+TEST(WavefrontHost, ProgressOfAdaptiveSamplingRisesToOne) { expectProgressReachesOne(hostBackend(), 0.1f); }
+TEST(WavefrontHost, CancelAfterOnePassEqualsOnePass) { expectCancelAfterPassesEqualsThosePasses(hostBackend(), 1); }
+TEST(WavefrontHost, CancelAfterThreePassesEqualsThreePasses) {
+  expectCancelAfterPassesEqualsThosePasses(hostBackend(), 3);
+}
+TEST(WavefrontHost, CancelOverSeveralWorkersEqualsThosePasses) {
+  GpuRenderOptions three = hostBackend();
+  three.gpus = 3;
+  expectCancelAfterPassesEqualsThosePasses(three, 2);
+}
+TEST(WavefrontHost, TimeLimitStopsAtTheEndOfAPass) { expectTimeLimitStopsAtTheFirstPass(hostBackend()); }
+TEST(WavefrontHost, CancelledBeforeTheFirstWaveIsAnEmptyPartialImage) {
+  RenderSettings settings;
+  const Scene scene = loadTestScene("cornell-box.json", 16, 4, settings);
+  settings.integrator = "raycast";
+  CancelToken token;
+  token.request();
+  GpuRenderOptions o = hostBackend();
+  o.cancel = &token;
+  const Result<GpuRenderOutput> out = renderOnGpu(scene, settings, o);
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  EXPECT_EQ(out.value().completion, Completion::Cancelled);
+  EXPECT_EQ(out.value().samplesAll, 0u);
+  EXPECT_EQ(out.value().stats.number("rays.primary"), 0.0);
+  for (const Rgb& p : out.value().image.pixels) EXPECT_EQ(p, Rgb(0.0f));
+}
+TEST(WavefrontHost, AovsOfTheWhittedSceneMatchCpu) { expectAovsMatchCpu(hostBackend(), "whitted.json", "whitted", 64); }
+TEST(WavefrontHost, AovsOfTheCornellBoxMatchCpu) {
+  expectAovsMatchCpu(hostBackend(), "cornell-box.json", "raycast", 48);
+}
+TEST(WavefrontHost, AovsOfTheGlassCornellBoxMatchCpu) {
+  expectAovsMatchCpu(hostBackend(), "cornell-glass.json", "whitted", 48);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "cuda/device.h"
 #include "cuda/wavefront.h"
 #include "wavefront_reference.h"
+#include "wavefront_stops.h"
 
 namespace penumbra::cuda {
 namespace {
@@ -118,6 +119,38 @@ TEST(WavefrontDevice, EveryVisibleGpuGivesTheImageOfOne) {
   const Result<GpuRenderOutput> split = renderOnGpu(scene, settings, all);
   ASSERT_TRUE(one.ok() && split.ok());
   EXPECT_EQ(one.value().image.pixels, split.value().image.pixels);
+}
+
+}  // namespace
+}  // namespace penumbra::cuda
+
+namespace penumbra::cuda {
+namespace {
+
+// tests/cuda/wavefront_stops.h on the device (the host backend runs them in wavefront_host_test.cpp).
+TEST(WavefrontDevice, ProgressRisesToOne) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectProgressReachesOne(GpuRenderOptions{}, 0.0f);
+  expectProgressReachesOne(GpuRenderOptions{}, 0.1f);
+}
+TEST(WavefrontDevice, CancelAfterPassesEqualsThosePasses) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectCancelAfterPassesEqualsThosePasses(GpuRenderOptions{}, 1);
+  expectCancelAfterPassesEqualsThosePasses(GpuRenderOptions{}, 3);
+  GpuRenderOptions two;
+  two.gpus = 2;
+  two.forceVirtualGpus = 2;
+  expectCancelAfterPassesEqualsThosePasses(two, 2);
+}
+TEST(WavefrontDevice, TimeLimitStopsAtTheEndOfAPass) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectTimeLimitStopsAtTheFirstPass(GpuRenderOptions{});
+}
+TEST(WavefrontDevice, AovsMatchCpu) {
+  SKIP_WITHOUT_CUDA_DEVICE();
+  expectAovsMatchCpu(GpuRenderOptions{}, "whitted.json", "whitted", 64);
+  expectAovsMatchCpu(GpuRenderOptions{}, "cornell-box.json", "raycast", 48);
+  expectAovsMatchCpu(GpuRenderOptions{}, "cornell-glass.json", "whitted", 48);
 }
 
 }  // namespace
