@@ -169,7 +169,8 @@ struct RenderOptions {
   double timeLimitSeconds = 0.0;
   /// Called from worker threads with the fraction done in [0, 1]; must be thread-safe.
   std::function<void(double fraction)> progress;
-  /// Once cancelled, the render stops at the next tile and returns what is done, marked partial.
+  /// Once cancelled, the render stops at the next tile (Device::Cuda: before the next wave of
+  /// samples) and returns what is done, marked partial.
   std::optional<CancelToken> cancel;
 };
 

@@ -42,16 +42,20 @@ Result<Image> render(const Scene& scene, const RenderOptions& o) {
       };
     RenderOutput out;
     if (o.device == Device::Cuda) {
-      if (!options.aovs.empty() || o.timeLimitSeconds > 0.0 || o.cancel)
-        return Status::error("aovs, a time limit and cancellation are not available on Device::Cuda yet; use Device::Cpu");
       cuda::GpuRenderOptions gpu;
       if (const char* backend = std::getenv("PENUMBRA_GPU_BACKEND"); backend && std::string_view(backend) == "host")
         gpu.backend = cuda::GpuBackend::Host;
+      gpu.aovs = options.aovs;
+      gpu.timeLimitSeconds = o.timeLimitSeconds;
+      if (o.cancel) gpu.cancel = &Access::token(*o.cancel);
+      gpu.onProgress = options.onProgress;
       penumbra::Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(s, options.settings, gpu);
       if (!rendered) return Status::error(rendered.error().message);
       out.image = std::move(rendered.value().image);
       out.stats = std::move(rendered.value().stats);
-      out.samplesAll = out.samplesMost = std::uint32_t(options.settings.spp);
+      out.completion = rendered.value().completion;
+      out.samplesAll = rendered.value().samplesAll;
+      out.samplesMost = rendered.value().samplesMost;
     } else {
       if (o.cancel) options.cancel = &Access::token(*o.cancel);
       penumbra::Result<RenderOutput> rendered = penumbra::render(s, options);

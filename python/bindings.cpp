@@ -38,6 +38,7 @@ py::array_t<double> doubles(const std::vector<double>& v, std::vector<py::ssize_
 struct Interruptible {
   pa::CancelToken token;
   std::atomic<bool> interrupted{false};
+  std::shared_ptr<py::error_already_set> failure;  // raised by the progress callback; it cancels the work
   void poll() {
     if (interrupted.load()) return;
     py::gil_scoped_acquire gil;
@@ -47,6 +48,7 @@ struct Interruptible {
     }
   }
   void raiseIfInterrupted() {
+    if (failure) throw *failure;
     if (interrupted.load()) throw py::error_already_set();
   }
 };
@@ -64,8 +66,8 @@ py::dict imageDict(const pa::Image& im) {
 }
 
 py::dict render(const pa::Scene& scene, const std::string& integrator, int spp, int maxDepth, std::int64_t seed,
-                const std::string& aovs, int threads, const std::string& device,
-                std::optional<pa::CancelToken> cancel) {
+                const std::string& aovs, int threads, const std::string& device, double timeLimit,
+                std::optional<pa::CancelToken> cancel, const py::object& progress) {
   pa::RenderOptions o;
   o.integrator = integrator;
   o.spp = spp;
@@ -74,12 +76,22 @@ py::dict render(const pa::Scene& scene, const std::string& integrator, int spp, 
   o.aovs = aovs;
   o.threads = threads;
   o.device = device == "cuda" ? pa::Device::Cuda : pa::Device::Cpu;
+  o.timeLimitSeconds = timeLimit;
   Interruptible interrupt;
   if (cancel) interrupt.token = *cancel;
-  if (o.device == pa::Device::Cpu) {
-    o.cancel = interrupt.token;
-    o.progress = [&](double) { interrupt.poll(); };
-  }
+  o.cancel = interrupt.token;
+  o.progress = [&](double fraction) {
+    interrupt.poll();
+    if (progress.is_none()) return;
+    py::gil_scoped_acquire gil;
+    if (interrupt.failure) return;
+    try {
+      progress(fraction);
+    } catch (py::error_already_set& e) {
+      interrupt.failure = std::make_shared<py::error_already_set>(std::move(e));
+      interrupt.token.cancel();
+    }
+  };
   pa::Result<pa::Image> r = [&] {
     py::gil_scoped_release nogil;
     return pa::render(scene, o);
@@ -202,8 +214,11 @@ PYBIND11_MODULE(penumbra, m) {
 
   m.def("render", &render, py::arg("scene"), py::kw_only(), py::arg("integrator") = "", py::arg("spp") = 0,
         py::arg("max_depth") = -1, py::arg("seed") = -1, py::arg("aovs") = "", py::arg("threads") = 0,
-        py::arg("device") = "cpu", py::arg("cancel") = py::none(),
-        "Renders the scene: a dict with 'image' (float32, H x W x 3), 'aovs', 'partial', 'samples', 'stats'");
+        py::arg("device") = "cpu", py::arg("time_limit") = 0.0, py::arg("cancel") = py::none(),
+        py::arg("progress") = py::none(),
+        "Renders the scene on device \"cpu\" or \"cuda\": a dict with 'image' (float32, H x W x 3), 'aovs', "
+        "'partial', 'samples', 'stats'; progress(fraction) is called as samples are done, Ctrl-C or cancel stops "
+        "the render with the samples done");
   m.def("radiosity", &radiosity, py::arg("scene"), py::kw_only(), py::arg("form_factors") = "", py::arg("solver") = "",
         py::arg("tolerance") = -1.0, py::arg("max_iterations") = -1, py::arg("max_element_area") = -1.0,
         py::arg("seed") = -1, py::arg("keep_form_factors") = false, py::arg("image") = false,

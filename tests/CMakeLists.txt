@@ -31,6 +31,8 @@ if(PENUMBRA_OPENIMAGEIO)
   penumbra_test_suite(cli penumbra::engine nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 endif()
 penumbra_test_suite(cuda penumbra::engine penumbra::raytrace penumbra::cuda penumbra::radiosity penumbra::validation)
+# The public API as a program linking Penumbra::penumbra sees it.
+penumbra_test_suite(api Penumbra::penumbra)
 if(TARGET cli_tests)
   add_dependencies(cli_tests penumbra)
 endif()

@@ -256,6 +256,72 @@ TEST(RenderFlags, InterruptWritesThePartialImageAndExits130) {
   EXPECT_GT(sum, 0.0) << "the samples done are in the image";
 }
 
+/// `penumbra render --device cuda` on the GPU renderer's host backend, which
+/// runs the same stages as the kernels without a GPU.
+struct HostBackendScope {
+  HostBackendScope() { ::setenv("PENUMBRA_GPU_BACKEND", "host", 1); }
+  ~HostBackendScope() { ::unsetenv("PENUMBRA_GPU_BACKEND"); }
+};
+
+TEST(RenderFlags, DeviceCudaTimeLimitStopsAtTheEndOfAPassAndSaysSo) {
+  const HostBackendScope host;
+  TempDir dir("cuda-time-limit");
+  const auto out = dir / "x.exr";
+  CliResult r = runCli("render " + kCornell + " -o " + out.string() +
+                       " --integrator raycast --spp 1048576 --resolution 16x16 --time-limit 0.5 --device cuda");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("partial (time limit)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--device cuda render cannot be continued"), std::string::npos) << r.output;
+  EXPECT_EQ(attribute(out, "penumbra:partial"), "time limit");
+  const std::string done = attribute(out, "penumbra:samples_done");
+  ASSERT_FALSE(done.empty());
+  EXPECT_GT(std::stoll(done), 0);
+  EXPECT_LT(std::stoll(done), 1048576);
+}
+
+TEST(RenderFlags, DeviceCudaInterruptWritesThePartialImageAndExits130) {
+  const HostBackendScope host;
+  TempDir dir("cuda-interrupt");
+  const auto out = dir / "x.exr";
+  const pid_t pid = startCli("render " + kCornell + " -o " + out.string() +
+                                 " --integrator whitted --spp 1048576 --resolution 32x32 --device cuda --aov albedo",
+                             dir / "log.txt");
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // past loading, into the passes
+  kill(pid, SIGINT);
+  const int status = waitForCli(pid);
+  const std::string log = readBytes(dir / "log.txt");
+  ASSERT_EQ(status, 130) << log;
+  EXPECT_NE(log.find("interrupted"), std::string::npos) << log;
+  Result<Image> image = readImage(out);
+  ASSERT_TRUE(image.ok()) << image.error().message;
+  EXPECT_EQ(image->width, 32);
+  EXPECT_EQ(attribute(out, "penumbra:partial"), "interrupted");
+  const std::string done = attribute(out, "penumbra:samples_done");
+  ASSERT_FALSE(done.empty()) << log;
+  EXPECT_GT(std::stoll(done), 0);
+  double sum = 0;
+  for (const Rgb& c : image->pixels) sum += luminance(c);
+  EXPECT_GT(sum, 0.0) << "the samples done are in the image";
+}
+
+/// Stopped by SIGINT once two passes are done (PENUMBRA_TEST_INTERRUPT_AFTER_SAMPLES,
+/// through the same handler as a user's Ctrl-C): the image holds those two
+/// samples of every pixel, each pixel the same.
+TEST(RenderFlags, DeviceCudaInterruptAfterTwoPassesHoldsTwoSamplesOfEveryPixel) {
+  const HostBackendScope host;
+  TempDir dir("cuda-interrupt-passes");
+  const auto out = dir / "x.pfm";
+  ::setenv("PENUMBRA_TEST_INTERRUPT_AFTER_SAMPLES", std::to_string(2 * 16 * 16).c_str(), 1);
+  CliResult r = runCli("render " + kCornell + " -o " + out.string() +
+                       " --integrator raycast --spp 64 --resolution 16x16 --device cuda");
+  ::unsetenv("PENUMBRA_TEST_INTERRUPT_AFTER_SAMPLES");
+  ASSERT_EQ(r.exitCode, 130) << r.output;
+  EXPECT_NE(r.output.find("partial (interrupted): 2 of 64 samples per pixel"), std::string::npos) << r.output;
+  Result<Image> image = readImage(out);
+  ASSERT_TRUE(image.ok()) << image.error().message;
+  EXPECT_EQ(image->width, 16);
+}
+
 TEST(RadiosityFlags, InterruptWritesTheLastIterateAndExits130) {
   TempDir dir("radiosity-interrupt");
   const auto report = dir / "report.csv", patches = dir / "patches.csv";

@@ -30,11 +30,14 @@ std::filesystem::path writeWallScene(const TempDir& dir) {
   return file;
 }
 
-TEST(RenderOutputs, ExrHoldsEveryAovLayerWithTheKnownValues) {
-  TempDir dir("aov-exr");
+/// The layers of `device` ("cpu", or "cuda" on the GPU renderer's host backend).
+void expectKnownAovLayers(const std::string& device) {
+  TempDir dir("aov-exr-" + device);
   const auto out = dir / "wall.exr";
+  ::setenv("PENUMBRA_GPU_BACKEND", "host", 1);
   CliResult r = runCli("render " + writeWallScene(dir).string() + " -o " + out.string() +
-                       " --exr-float -q --aov albedo,normal,depth,variance,alpha");
+                       " --exr-float -q --aov albedo,normal,depth,variance,alpha --device " + device);
+  ::unsetenv("PENUMBRA_GPU_BACKEND");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const ImageFile f = readImageFile(out);
   ASSERT_EQ(f.width, 32) << "unreadable " << out;
@@ -69,6 +72,9 @@ TEST(RenderOutputs, ExrHoldsEveryAovLayerWithTheKnownValues) {
   EXPECT_GT(f.at(edgeX, cy, f.channel("variance.R")), 10.0f * f.at(cx, cy, f.channel("variance.R")));
   EXPECT_GE(f.at(cx, cy, f.channel("variance.R")), 0.0f);
 }
+
+TEST(RenderOutputs, ExrHoldsEveryAovLayerWithTheKnownValues) { expectKnownAovLayers("cpu"); }
+TEST(RenderOutputs, DeviceCudaExrHoldsEveryAovLayerWithTheKnownValues) { expectKnownAovLayers("cuda"); }
 
 TEST(RenderOutputs, AovsAreFilesBesideAPngAndItsAlphaIsItsOwn) {
   TempDir dir("aov-png");

@@ -201,3 +201,69 @@ def test_csg_from_json_object():
     image = penumbra.render(b.build(), integrator="raycast", spp=1)["image"]
     # The box drills a square hole through the sphere's middle: the centre sees through it.
     assert image[12, 12].sum() == 0 and image[12, 5].sum() > 0
+
+
+def test_cuda_progress_cancel_time_limit_and_aovs(monkeypatch):
+    """device="cuda" (its host backend here) reports progress up to 1,
+    stops at a cancellation or a time limit with the samples done, and
+    makes the AOV layers."""
+    monkeypatch.setenv("PENUMBRA_GPU_BACKEND", "host")
+    scene = penumbra.load_file(CORNELL, ["camera.resolution=[16,16]", "render.integrator=raycast", "render.spp=16"])
+    fractions = []
+    result = penumbra.render(scene, device="cuda", aovs="albedo,depth,variance", progress=fractions.append)
+    assert not result["partial"] and result["samples"] == 16
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    assert result["aovs"]["albedo"].shape == (16, 16, 3)
+    assert result["aovs"]["depth"].shape == (16, 16, 1)
+    assert result["aovs"]["variance"].shape == (16, 16, 3)
+
+    token = penumbra.CancelToken()
+
+    def cancel_after_two_passes(fraction):
+        if fraction >= 2 / 16:
+            token.cancel()
+
+    stopped = penumbra.render(scene, device="cuda", cancel=token, progress=cancel_after_two_passes)
+    assert stopped["partial"] and stopped["samples"] == 2
+
+    big = penumbra.load_file(CORNELL, ["camera.resolution=[16,16]", "render.integrator=raycast", "render.spp=1048576"])
+    limited = penumbra.render(big, device="cuda", time_limit=0.3)
+    assert limited["partial"] and 0 < limited["samples"] < 1048576
+
+
+def test_progress_callback_exception_stops_the_render(monkeypatch):
+    monkeypatch.setenv("PENUMBRA_GPU_BACKEND", "host")
+    scene = penumbra.load_file(CORNELL, ["camera.resolution=[64,64]", "render.integrator=raycast", "render.spp=4096"])
+
+    def fail(fraction):
+        raise RuntimeError("stop here")
+
+    for device in ("cpu", "cuda"):
+        with pytest.raises(RuntimeError, match="stop here"):
+            penumbra.render(scene, device=device, progress=fail)
+
+
+def test_ctrl_c_cancels_a_cuda_render():
+    """SIGINT during a device="cuda" render (host backend) raises KeyboardInterrupt soon."""
+    import signal
+    import sys
+    import time
+
+    code = (
+        "import penumbra, sys\n"
+        f"s = penumbra.load_file({CORNELL!r}, ['camera.resolution=[64,64]', 'render.integrator=whitted', 'render.spp=1048576'])\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    penumbra.render(s, device='cuda')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    env = dict(os.environ, PENUMBRA_GPU_BACKEND="host")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, env=env)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(0.5)
+    start = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert "interrupted" in out
+    assert time.monotonic() - start < 10

@@ -94,8 +94,8 @@ Status checkBeforeLoading(const RenderArgs& a, RenderOptions& options) {
     if (!crop) return crop.error();
     options.crop = crop.value();
   }
-  if (a.device == "cuda" && (options.crop || !options.aovs.empty() || a.timeLimit > 0.0 || !a.resume.empty()))
-    return Error{"--crop, --aov, --time-limit and --resume are not available with --device cuda yet; use --device cpu"};
+  if (a.device == "cuda" && (options.crop || !a.resume.empty()))
+    return Error{"--crop and --resume are not available with --device cuda yet; use --device cpu"};
   std::vector<OutputFile> outputs = {{a.output, "-o", OutputKind::Image}, {a.statsFile, "--stats", OutputKind::Json}};
   // The layers that will need files of their own beside the image.
   for (const ImageLayer& layer : makeAovLayers(options.aovs, 1, 1)) {
@@ -180,6 +180,7 @@ int runRender(const RenderArgs& a, bool verbose) {
   options.onProgress = testInterrupt();
 
   RenderOutput out;
+  const InterruptScope interrupt;
   if (a.device == "cuda") {
     // The wavefront renderer (cuda/wavefront.h). No device, a build without
     // CUDA or a scene it does not render yet is one message naming --device cpu.
@@ -189,13 +190,19 @@ int runRender(const RenderArgs& a, bool verbose) {
     // checks the GPU renderer's images (tools/render_matrix.sh).
     if (const char* backend = std::getenv("PENUMBRA_GPU_BACKEND"); backend && std::string_view(backend) == "host")
       gpu.backend = cuda::GpuBackend::Host;
+    gpu.aovs = options.aovs;
+    gpu.timeLimitSeconds = options.timeLimitSeconds;
+    gpu.cancel = &interrupt.token();
+    gpu.onProgress = options.onProgress;
+    gpu.showProgress = options.showProgress;
     Result<cuda::GpuRenderOutput> rendered = cuda::renderOnGpu(scene, options.settings, gpu);
     if (!rendered) return reportError(rendered.error().message);
     out.image = std::move(rendered.value().image);
     out.stats = std::move(rendered.value().stats);
-    out.samplesAll = out.samplesMost = std::uint32_t(options.settings.spp);
+    out.completion = rendered.value().completion;
+    out.samplesAll = rendered.value().samplesAll;
+    out.samplesMost = rendered.value().samplesMost;
   } else {
-    const InterruptScope interrupt;
     options.cancel = &interrupt.token();
     Result<RenderOutput> rendered = render(scene, options);
     if (!rendered) return reportError(rendered.error().message);
@@ -240,6 +247,8 @@ int runRender(const RenderArgs& a, bool verbose) {
     if (out.stats.find("output.checkpoint"))
       fmt::print("wrote the checkpoint {}; the same command with --resume {} continues it\n", checkpointFile.string(),
                  checkpointFile.string());
+    else if (a.device == "cuda")
+      fmt::print("no checkpoint: a --device cuda render cannot be continued\n");
     else
       fmt::print("no checkpoint: this render takes every sample of a tile at once (adaptive sampling, or a film too "
                  "large to keep between passes), so it cannot be continued\n");
