@@ -260,10 +260,14 @@ def test_ctrl_c_cancels_a_cuda_render():
     )
     env = dict(os.environ, PENUMBRA_GPU_BACKEND="host")
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, env=env)
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(0.5)
-    start = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=60)
-    assert "interrupted" in out
-    assert time.monotonic() - start < 10
+    try:
+        assert p.stdout.readline().strip() == "ready"
+        time.sleep(0.5)
+        start = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=60)
+        assert "interrupted" in out
+        assert time.monotonic() - start < 10
+    finally:
+        p.kill()  # a render that did not stop would otherwise outlive the test
+        p.wait()
