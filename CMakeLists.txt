@@ -3,7 +3,10 @@ project(penumbra VERSION 0.2.0 LANGUAGES CXX)
 
 # Options a user or CI sets; everything else follows from them.
 option(PENUMBRA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
-option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ON: AddressSanitizer + UndefinedBehaviorSanitizer; thread: ThreadSanitizer
+# (tools/NOTES.md, "Sanitizers").
+set(PENUMBRA_SANITIZE OFF CACHE STRING "Build with sanitizers: OFF, ON (AddressSanitizer + UndefinedBehaviorSanitizer) or thread (ThreadSanitizer)")
+set_property(CACHE PENUMBRA_SANITIZE PROPERTY STRINGS OFF ON thread)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
 # The public API (api/, Penumbra::penumbra) as a shared library that exports
 # only its own symbols; OFF makes it a static library like the others.

@@ -59,7 +59,13 @@ if(PENUMBRA_FUZZ)
 endif()
 # Host code only: nvcc knows no -fsanitize, and device code cannot be
 # instrumented, so the .cu files are built without it (their host code too).
-if(PENUMBRA_SANITIZE)
+string(TOUPPER "${PENUMBRA_SANITIZE}" penumbra_sanitize)
+if(penumbra_sanitize STREQUAL "THREAD")
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=thread;-fno-omit-frame-pointer>")
+  add_link_options(-fsanitize=thread)
+elseif(NOT penumbra_sanitize MATCHES "^(ON|1|TRUE|YES|Y|OFF|0|FALSE|NO|N|)$")
+  message(FATAL_ERROR "PENUMBRA_SANITIZE=${PENUMBRA_SANITIZE}: use OFF, ON (AddressSanitizer + UndefinedBehaviorSanitizer) or thread (ThreadSanitizer)")
+elseif(PENUMBRA_SANITIZE)
   # GCC's -Wmaybe-uninitialized reasons over the sanitizers' added code paths
   # and then flags members that every path sets (MediaStack::media_ behind
   # count_); the normal build keeps the warning, as errors in CI.

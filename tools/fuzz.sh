@@ -28,7 +28,7 @@ dict="$build/scene.dict"
 grep -oh '"[a-z_0-9/]*"' engine/scene_loader_keys.h engine/setting_names.h | sort -u > "$dict"
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1
-export LSAN_OPTIONS=suppressions=$root/tests/fuzz/lsan.supp
+export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 findings=0
 for target in "${targets[@]}"; do
