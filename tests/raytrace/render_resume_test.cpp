@@ -111,11 +111,18 @@ TEST(RendererResume, ContinuedRenderIsBitIdenticalWhereverItStopped) {
   const Scene scene = noisyRoom();
   const Image reference = render(scene, options(scene, 2)).value().image;
   const std::uint64_t pixels = 50 * 40;
+  const std::uint64_t lastPassTile = 16 * 16 * 8;  // the most samples one tile adds in the last pass
   // Within the first pass, at a pass boundary, half-way through later passes,
   // and one tile short of the end.
-  for (const std::uint64_t stop : {std::uint64_t(1), pixels, 2 * pixels + 300, 5 * pixels, 9 * pixels + 1000,
-                                   16 * pixels - 16 * 16 * 8}) {
+  for (const std::uint64_t oneThreadStop : {std::uint64_t(1), pixels, 2 * pixels + 300, 5 * pixels, 9 * pixels + 1000,
+                                            16 * pixels - lastPassTile}) {
     for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 1}, std::pair{2, 2}, std::pair{1, 2}, std::pair{2, 1}}) {
+      // A tile once begun is finished: at two threads the other thread may
+      // already be on the last tile when the stop comes one tile short, and
+      // the render ends whole. A tile earlier, one tile is always left.
+      const std::uint64_t stop = oneThreadStop == 16 * pixels - lastPassTile
+                                     ? 16 * pixels - std::uint64_t(stopThreads) * lastPassTile
+                                     : oneThreadStop;
       const std::string what = "stopped after " + std::to_string(stop) + " samples at " + std::to_string(stopThreads) +
                                " threads, continued at " + std::to_string(resumeThreads);
       RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
