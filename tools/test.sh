@@ -19,9 +19,10 @@ case "${PENUMBRA_SANITIZE:-0}" in
   1)
     # The CUDA back end adds nothing to test here: nvcc code is not
     # instrumented and CI has no GPU; its host code is built either way.
+    # -O1: the sanitizers' code at -O2 takes CI's time (bench/sanitizers.md).
     build=build-sanitize
-    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_WERROR=ON -DPENUMBRA_SANITIZE=ON
-      -DPENUMBRA_CUDA=OFF -DPENUMBRA_BUILD_BENCHMARKS=OFF)
+    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+      -DPENUMBRA_WERROR=ON -DPENUMBRA_SANITIZE=ON -DPENUMBRA_CUDA=OFF -DPENUMBRA_BUILD_BENCHMARKS=OFF)
     tests=(--timeout 900)
     ;;
   thread)
