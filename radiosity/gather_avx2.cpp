@@ -18,7 +18,7 @@ namespace {
 
 /// F_r[j], F_r[j+1] of rows r and r + 1 as doubles, (r_j, r_j+1, (r+1)_j, (r+1)_j+1).
 __attribute__((target("avx2"))) inline __m256d pairAt(const float* rowA, const float* rowB, std::size_t j) {
-  const __m128 a = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(rowA + j)));
+  const __m128 a = _mm_castsi128_ps(_mm_loadu_si64(rowA + j));
   return _mm256_cvtps_pd(_mm_loadh_pi(a, reinterpret_cast<const __m64*>(rowB + j)));
 }
 

@@ -31,7 +31,7 @@ PENUMBRA_AVX512 inline __m512d broadcastPair(const double* b) {
 /// Columns j, j + 1 of rows A-D as doubles, (A_j, A_j+1, B_j, ..., D_j+1).
 PENUMBRA_AVX512 inline __m512d quadAt(const float* const* rows, std::size_t j) {
   auto pair = [&](int r) {
-    const __m128 a = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(rows[r] + j)));
+    const __m128 a = _mm_castsi128_ps(_mm_loadu_si64(rows[r] + j));
     return _mm_loadh_pi(a, reinterpret_cast<const __m64*>(rows[r + 1] + j));
   };
   return _mm512_maskz_cvtps_pd(0xff, _mm256_insertf128_ps(_mm256_castps128_ps256(pair(0)), pair(2), 1));

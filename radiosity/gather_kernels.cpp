@@ -48,8 +48,8 @@ void gatherRowPair(const float* rowA, const float* rowB, const GatherInput& in, 
       _mm_prefetch(reinterpret_cast<const char*>(rowA + j + kPrefetchAhead), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(rowB + j + kPrefetchAhead), _MM_HINT_T0);
     }
-    const __m128d fa = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(rowA + j))));
-    const __m128d fb = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(rowB + j))));
+    const __m128d fa = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadu_si64(rowA + j)));
+    const __m128d fb = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadu_si64(rowB + j)));
     const __m128d v0 = _mm_loadu_pd(b0 + j), v1 = _mm_loadu_pd(b1 + j), v2 = _mm_loadu_pd(b2 + j);
     a0 = _mm_add_pd(a0, _mm_mul_pd(fa, v0));
     a1 = _mm_add_pd(a1, _mm_mul_pd(fa, v1));

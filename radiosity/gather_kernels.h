@@ -6,7 +6,10 @@
 // kernels only do several rows at once, one row's even and odd sums in two
 // lanes, so that the rows share every load of b (which, not F, otherwise
 // bounds the loop). Results therefore depend neither on the CPU nor on how
-// the rows are shared out between threads.
+// the rows are shared out between threads. A row's columns j, j + 1 are read
+// as one 8-byte load with _mm_loadu_si64: a row is only float-aligned, and
+// the same load through a double* (_mm_load_sd) reads a misaligned double,
+// undefined behaviour that UBSan stops at.
 #include <cstddef>
 #include <span>
 #include <string_view>
