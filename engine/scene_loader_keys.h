@@ -19,9 +19,9 @@ inline constexpr std::array<std::string_view, 8> kScene{
     "$schema", "format", "camera", "render", "materials", "objects", "lights", "radiosity"};
 inline constexpr std::array<std::string_view, 7> kCamera{
     "eye", "look_at", "up", "fov_y", "resolution", "lens_radius", "focus_distance"};
-inline constexpr std::array<std::string_view, 12> kRender{
+inline constexpr std::array<std::string_view, 13> kRender{
     "spp", "max_depth", "seed", "integrator", "min_weight", "light_samples", "filter", "exposure", "tone_map",
-    "ambient", "fresnel", "adaptive"};
+    "ambient", "fresnel", "adaptive", "sampler"};
 inline constexpr std::array<std::string_view, 2> kFilter{"type", "radius"};
 inline constexpr std::array<std::string_view, 13> kRadiosity{
     "max_element_area", "max_element_edge", "tessellation_tolerance", "form_factors", "hemicube_resolution",

@@ -135,6 +135,7 @@ void readRenderSettings(const Node& node, RenderSettings& s) {
   if (const auto n = r.get("ambient")) s.ambient = float(readSetting(*n, kAmbient));
   if (const auto n = r.get("fresnel")) s.fresnel = readSettingChoice<FresnelMode>(*n);
   if (const auto n = r.get("adaptive")) s.adaptiveThreshold = float(readSetting(*n, kAdaptive));
+  if (const auto n = r.get("sampler")) s.sampler = readSettingChoice<SamplerKind>(*n);
 }
 
 void readRadiositySettings(const Node& node, RadiositySettings& s) {

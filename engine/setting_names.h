@@ -60,6 +60,13 @@ struct SettingNames<SolverKind> {
                                                                  {SolverKind::Hierarchical, "hierarchical"}}};
 };
 
+template <>
+struct SettingNames<SamplerKind> {
+  static constexpr std::array<SettingName<SamplerKind>, 3> table{{{SamplerKind::Independent, "independent"},
+                                                                  {SamplerKind::Stratified, "stratified"},
+                                                                  {SamplerKind::Sobol, "sobol"}}};
+};
+
 /// The value's name; empty for a value outside its table (a cast from a number).
 template <class Enum>
 constexpr std::string_view settingName(Enum value) {

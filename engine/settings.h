@@ -17,6 +17,10 @@ enum class FresnelMode : unsigned char { Exact, Schlick };
 enum class FormFactorKind { Hemicube, Raycast, Analytic };
 /// The linear solvers of radiosity/solver.h, and hierarchical radiosity (radiosity/hierarchical.h).
 enum class SolverKind { Jacobi, GaussSeidel, Southwell, Hierarchical };
+/// Where a pixel sample's numbers come from (raytrace/pixel_sampler.h): PCG
+/// streams with uniform film positions, the same with stratified film
+/// positions, or an Owen-scrambled, padded Sobol (0,2)-sequence.
+enum class SamplerKind { Independent, Stratified, Sobol };
 
 struct RenderSettings {
   int spp = 16;              // samples per pixel (stratified; rounded up to a square for stratification)
@@ -25,6 +29,7 @@ struct RenderSettings {
   std::string integrator = "raycast";
   float minWeight = 0.001f;  // ray-tree branches below this throughput are not traced
   int lightSamples = 1;      // shadow rays per area light per shading point
+  SamplerKind sampler = SamplerKind::Stratified;
   FilterKind filter = FilterKind::Gaussian;
   float filterRadius = 1.5f;  // pixels
   float exposure = 0.0f;      // stops, applied when writing display-referred images

@@ -111,10 +111,11 @@ std::uint64_t AovTile::addSamples(const RenderContext& context, std::uint32_t sa
     for (int x = rect_.x0; x < rect_.x1; ++x) {
       const std::size_t i = index(x, y);
       for (std::uint32_t s = sampleBegin; s < sampleEnd; ++s) {
-        // The integrators' camera ray of this sample: the same stream, the same first draws.
-        Pcg32 rng = pixelSampleRng(context.settings.seed, std::uint32_t(y) * width + std::uint32_t(x), s);
+        // The integrators' camera ray of this sample: the same sampler, the same first draws.
+        PixelSampler sampler(context.settings.sampler, context.settings.seed, std::uint32_t(y) * width + std::uint32_t(x),
+                             s, context.samplesPerPixel);
         const CameraSample c =
-            cameraSample(*context.camera, *context.filter, x, y, s, context.samplesPerPixel, rng);
+            cameraSample(*context.camera, *context.filter, x, y, s, context.samplesPerPixel, sampler);
         if (!std::isfinite(c.filterWeight)) continue;
         const double w = double(c.filterWeight);
         weightSum_[i] += w;

@@ -6,6 +6,7 @@
 #include "engine/sampling.h"
 #include "raytrace/film.h"
 #include "raytrace/filter.h"
+#include "raytrace/pixel_sampler.h"
 
 namespace penumbra {
 
@@ -14,17 +15,17 @@ struct CameraSample {
   float filterWeight;  // f / pdf of the film position (raytrace/filter.h)
 };
 
-/// Sample `index` of `count` of pixel (x, y). Draws four numbers from rng:
-/// the jitter within the sample's stratum, then the lens position.
+/// Sample `index` of `count` of pixel (x, y). Takes the sampler's first two
+/// 2D draws: the film position (the jitter within the sample's stratum for
+/// the stratified sampler), then the lens position. For the PCG samplers
+/// these are the stream's first four numbers.
 inline CameraSample cameraSample(const CameraFrame& camera, const Filter& filter, int x, int y, std::uint32_t index,
-                                 std::uint32_t count, Pcg32& rng) {
-  const float jx = rng.nextFloat();
-  const float jy = rng.nextFloat();
-  const FilterSample f = filter.sample(stratifiedSample2D(index, count, Vec2(jx, jy)));
-  const float lx = rng.nextFloat();
-  const float ly = rng.nextFloat();
+                                 std::uint32_t count, PixelSampler& sampler) {
+  const Vec2 u = sampler.next2D();
+  const FilterSample f = filter.sample(sampler.kind() == SamplerKind::Stratified ? stratifiedSample2D(index, count, u) : u);
+  const Vec2 lens = sampler.next2D();
   const Vec2 film(float(x) + 0.5f + f.offset.x, float(y) + 0.5f + f.offset.y);
-  return {camera.generate(film.x, film.y, Vec2(lx, ly)), f.weight};
+  return {camera.generate(film.x, film.y, lens), f.weight};
 }
 
 /// The 4x4 pixel block at (bx, by) clipped to a tile: the lanes of one
@@ -45,19 +46,19 @@ struct PixelBlock {
 };
 
 /// Sample `s` of every inside lane of a block: its camera ray, filter weight
-/// and the lane's random stream, positioned just after the camera's draws.
+/// and the lane's sampler, positioned just after the camera's draws.
 struct CameraPacket {
-  Pcg32 rngs[16];
+  PixelSampler samplers[16];
   Ray rays[16];
   float weights[16] = {};
 
-  CameraPacket(const CameraFrame& camera, const Filter& filter, std::uint64_t seed, int imageWidth,
+  CameraPacket(const CameraFrame& camera, const Filter& filter, SamplerKind kind, std::uint64_t seed, int imageWidth,
                const PixelBlock& block, std::uint32_t s, std::uint32_t count) {
     for (int i = 0; i < 16; ++i) {
       if (!block.inside[i]) continue;
       const std::uint32_t pixel = std::uint32_t(block.py[i]) * std::uint32_t(imageWidth) + std::uint32_t(block.px[i]);
-      rngs[i] = pixelSampleRng(seed, pixel, s);
-      const CameraSample c = cameraSample(camera, filter, block.px[i], block.py[i], s, count, rngs[i]);
+      samplers[i] = PixelSampler(kind, seed, pixel, s, count);
+      const CameraSample c = cameraSample(camera, filter, block.px[i], block.py[i], s, count, samplers[i]);
       rays[i] = c.ray;
       weights[i] = c.filterWeight;
     }

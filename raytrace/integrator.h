@@ -5,9 +5,11 @@
 // the stack; implementations live in their own files (raycast.cpp, ...).
 //
 // The contract that keeps renders reproducible: every random number of pixel
-// sample s of pixel (x, y) comes from pixelSampleRng(seed, y * width + x, s)
-// (raytrace/camera_sample.h draws the first four), and each pixel's samples
-// are added to the tile in order of s.
+// sample s of pixel (x, y) comes from its PixelSampler (raytrace/pixel_sampler.h:
+// settings.sampler, seed, y * width + x, s, samplesPerPixel), whose first two
+// 2D draws are the camera's (raytrace/camera_sample.h), or from that
+// sampler's PCG stream; and each pixel's samples are added to the tile in
+// order of s.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -8,7 +8,7 @@
 // below one.
 //
 //   setting       meaning here
-//   spp           paths per pixel, stratified at the film
+//   spp           paths per pixel (render.sampler: how they are spread)
 //   maxDepth      bounces a path may take (set it high for a reference)
 //   lightSamples  ignored: one light sample per bounce
 //
@@ -51,7 +51,7 @@ class PathIntegrator final : public Integrator {
   void renderTile(const TileContext& tile, TileBuffer& out) const override;
 
  private:
-  Rgb tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit, Pcg32& rng,
+  Rgb tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit, PixelSampler& sampler,
                 RayCounters& rays) const;
 };
 
@@ -69,21 +69,21 @@ void PathIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const 
     for (int bx = r.x0; bx < r.x1; bx += 4) {
       const PixelBlock block(bx, by, r);
       for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
-        CameraPacket camera(*context.camera, *context.filter, context.settings.seed, int(width), block, s,
-                            context.samplesPerPixel);
+        CameraPacket camera(*context.camera, *context.filter, context.settings.sampler, context.settings.seed,
+                            int(width), block, s, context.samplesPerPixel);
         RayHit hits[16];
         context.embree->intersect16(camera.rays, block.inside, hits, Coherence::Coherent);
         out.rays.primary += std::uint64_t(block.lanes);
         for (int i = 0; i < 16; ++i)
           if (block.inside[i])
             out.film.addSample(block.px[i], block.py[i],
-                               tracePath(context, camera.rays[i], hits[i], camera.rngs[i], out.rays), camera.weights[i]);
+                               tracePath(context, camera.rays[i], hits[i], camera.samplers[i], out.rays), camera.weights[i]);
       }
     }
 }
 
-Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit, Pcg32& rng,
-                              RayCounters& rays) const {
+Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, const RayHit& primaryHit,
+                              PixelSampler& sampler, RayCounters& rays) const {
   const EmbreeScene& embree = *context.embree;
   const AreaLights& areaLights = *context.areaLights;
   const Lights& lights = context.scene->lights;
@@ -164,16 +164,17 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
         if (unblocked(c)) radiance += beta * c.contribution;
       }
       if (!areaLights.empty()) {
-        const float uSelect = rng.nextFloat();
-        const float ux = rng.nextFloat(), uy = rng.nextFloat();
-        const LightContribution c = sampleAreaLightSlot(sampleArea, h.p, uSelect, Vec2(ux, uy), 1, reflected);
+        const float uSelect = sampler.next1D();
+        const Vec2 uPoint = sampler.next2D();
+        const LightContribution c = sampleAreaLightSlot(sampleArea, h.p, uSelect, uPoint, 1, reflected);
         if (unblocked(c)) radiance += beta * c.contribution * powerHeuristic(1, c.pdf, 1, smoothPdf(c.wi));
       }
     }
 
     // BSDF sampling: the next direction.
-    const float u = rng.nextFloat();
-    const float u1 = rng.nextFloat(), u2 = rng.nextFloat();
+    const float u = sampler.next1D();
+    const Vec2 uDirection = sampler.next2D();
+    const float u1 = uDirection.x, u2 = uDirection.y;
     Vec3 wi;
     if (u < qSmooth) {
       if (cosO <= 0.0f) break;
@@ -219,7 +220,7 @@ Rgb PathIntegrator::tracePath(const RenderContext& context, const Ray& primary, 
 
     if (depth + 1 >= kRouletteStart) {
       const float survive = std::min(1.0f, maxComponent(beta));
-      if (survive <= 0.0f || rng.nextFloat() >= survive) break;
+      if (survive <= 0.0f || sampler.next1D() >= survive) break;
       beta /= survive;
     }
   }

@@ -47,9 +47,11 @@ void RaycastIntegrator::renderBlock(const TileContext& tile, int bx, int by, Til
   const bool* inside = block.inside;
 
   for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
-    CameraPacket camera(*context.camera, *context.filter, context.settings.seed, width, block, s,
-                        context.samplesPerPixel);
-    Pcg32* rngs = camera.rngs;
+    CameraPacket camera(*context.camera, *context.filter, context.settings.sampler, context.settings.seed, width, block,
+                        s, context.samplesPerPixel);
+    // The light samples draw from each sample's PCG stream, positioned after the camera's draws.
+    Pcg32 rngs[16];
+    for (int i = 0; i < 16; ++i) rngs[i] = camera.samplers[i].rng();
     const Ray* rays = camera.rays;
     RayHit hits[16];
     embree.intersect16(rays, inside, hits, Coherence::Coherent);

@@ -175,9 +175,11 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     radiance[i] = Rgb(0.0f);
     if (!active[i]) continue;
     ++lanes;
-    rngs[i] = pixelSampleRng(context.settings.seed, std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s);
+    PixelSampler sampler(context.settings.sampler, context.settings.seed,
+                         std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s, count);
     const CameraSample c =
-        cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, rngs[i]);
+        cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, sampler);
+    rngs[i] = sampler.rng();  // the light samples go on along the sample's PCG stream
     rays[i] = c.ray;
     weights[i] = c.filterWeight;
   }

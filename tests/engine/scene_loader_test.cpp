@@ -99,7 +99,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
 "camera": {"eye": [1, 2, 3], "look_at": [1, 2, 0], "up": [0, 1, 0], "fov_y": 90, "resolution": [640, 480],
            "lens_radius": 0.1, "focus_distance": 2.5},
 "render": {"spp": 64, "max_depth": 3, "seed": 42, "integrator": "path", "min_weight": 0.01, "light_samples": 4,
-           "filter": {"type": "mitchell", "radius": 2}, "exposure": -1.5, "tone_map": "aces"},
+           "filter": {"type": "mitchell", "radius": 2}, "exposure": -1.5, "tone_map": "aces", "sampler": "sobol"},
 "radiosity": {"max_element_area": 100, "max_element_edge": 5, "tessellation_tolerance": 0.25, "form_factors": "raycast",
               "hemicube_resolution": 128,
               "raycast_samples": 32, "solver": "southwell", "tolerance": 1e-3, "max_iterations": 50}})";
@@ -122,6 +122,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
   EXPECT_FLOAT_EQ(s.render.filterRadius, 2.0f);
   EXPECT_FLOAT_EQ(s.render.exposure, -1.5f);
   EXPECT_EQ(s.render.toneMap, ToneMap::Aces);
+  EXPECT_EQ(s.render.sampler, SamplerKind::Sobol);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementArea, 100.0);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementEdge, 5.0);
   EXPECT_DOUBLE_EQ(s.radiosity.tessellationTolerance, 0.25);
@@ -613,6 +614,7 @@ TEST(SceneLoader, SchemaNamesTheSettingsChoices) {
   expectSchemaNames(render["filter"]["properties"]["type"], RenderSettings{}.filter);
   expectSchemaNames(render["tone_map"], RenderSettings{}.toneMap);
   expectSchemaNames(render["fresnel"], RenderSettings{}.fresnel);
+  expectSchemaNames(render["sampler"], RenderSettings{}.sampler);
   expectSchemaNames(radiosity["form_factors"], RadiositySettings{}.formFactors);
   expectSchemaNames(radiosity["solver"], RadiositySettings{}.solver);
 }

@@ -126,6 +126,28 @@ TEST(RendererResume, ContinuedRenderIsBitIdenticalWhereverItStopped) {
   }
 }
 
+TEST(RendererResume, ASobolRenderContinuesBitIdentically) {
+  // The Sobol sampler's points depend on the sample index alone, so a
+  // continued render draws the same ones.
+  Scene scene = noisyRoom();
+  scene.render.sampler = SamplerKind::Sobol;
+  const Image reference = render(scene, options(scene, 2)).value().image;
+  const Image stratified = render(noisyRoom(), options(noisyRoom(), 2)).value().image;
+  ASSERT_NE(std::memcmp(reference.pixels.data(), stratified.pixels.data(), reference.pixels.size() * sizeof(Rgb)), 0)
+      << "the sampler changed nothing";
+  const std::uint64_t pixels = 50 * 40;
+  for (const std::uint64_t stop : {std::uint64_t(1), 2 * pixels + 300, 9 * pixels + 1000}) {
+    for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 2}, std::pair{2, 1}}) {
+      const std::string what = "sobol, stopped after " + std::to_string(stop) + " samples at " +
+                               std::to_string(stopThreads) + " threads, continued at " + std::to_string(resumeThreads);
+      RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
+      ASSERT_EQ(stopped.completion, Completion::Cancelled) << what;
+      ASSERT_TRUE(stopped.state.has_value()) << what;
+      expectSameBits(continued(scene, resumeThreads, *stopped.state), reference, what);
+    }
+  }
+}
+
 TEST(RendererResume, AHalfWayPassLeavesTilesWithDifferentSampleCounts) {
   // What the bit-identity above rests on: the tiles of a pass cut short keep
   // their own counts, and the continued render skips the pass only for those
@@ -226,6 +248,7 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
   Scene other = scene;
   other.render.maxDepth = scene.render.maxDepth + 1;
   other.render.seed = 8;
+  other.render.sampler = SamplerKind::Sobol;
   other.render.exposure = 2.0f;  // the display's alone: no difference
   const Status s = checkSameRender(id, renderIdentity(other, options(other, 1)));
   ASSERT_FALSE(s.ok());
@@ -234,6 +257,8 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
             std::string::npos)
       << s.message();
   EXPECT_NE(s.message().find("seed: the checkpoint's is '7', this command's '8'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("sampler: the checkpoint's is 'stratified', this command's 'sobol'"), std::string::npos)
+      << s.message();
   EXPECT_EQ(s.message().find("exposure"), std::string::npos) << s.message();
 
   RenderOptions cropped = options(scene, 1);

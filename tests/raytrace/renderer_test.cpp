@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <vector>
 
+#include "engine/setting_names.h"
 #include "raytrace/integrator.h"
 #include "raytrace/test_scenes.h"
 
@@ -68,6 +71,64 @@ TEST(Renderer, ImagesAreBitIdenticalForOneAndTwoThreads) {
   const Rgb left = a.at(6, 22);
   EXPECT_GT(left.x, 2.0f * left.y) << left.x << " " << left.y;
   EXPECT_EQ(one.value().stats.number("rays.total"), two.value().stats.number("rays.total"));
+}
+
+TEST(Renderer, EverySamplerIsBitIdenticalForOneAndTwoThreads) {
+  for (const SamplerKind sampler : {SamplerKind::Independent, SamplerKind::Sobol}) {
+    for (const char* integrator : {"path", "raycast", "whitted"}) {
+      Scene scene = roomScene();
+      scene.render.integrator = integrator;
+      scene.render.sampler = sampler;
+      scene.render.spp = 5;  // rounded up to 9: no power of two
+      const Image a = render(scene, options(scene, 1)).value().image;
+      const Image b = render(scene, options(scene, 2)).value().image;
+      ASSERT_EQ(a.pixels.size(), b.pixels.size());
+      for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        ASSERT_EQ(a.pixels[i], b.pixels[i]) << settingName(sampler) << " " << integrator << " pixel " << i;
+    }
+  }
+}
+
+/// The image's mean luminance.
+double meanOf(const Image& image) {
+  double sum = 0.0;
+  for (const Rgb& p : image.pixels) sum += double(luminance(p));
+  return sum / double(image.pixels.size());
+}
+
+TEST(Renderer, SamplersAgreeOnTheMeanWithinTheNoise) {
+  // Every sampler estimates the same integral: the path-traced room's mean
+  // luminance agrees within 5 standard errors of the difference. The noise
+  // comes from two independent renders of other seeds: half the mean
+  // squared difference of their pixels is a pixel's variance.
+  Scene scene = roomScene();
+  scene.render.integrator = "path";
+  scene.render.spp = 64;
+  scene.render.sampler = SamplerKind::Independent;
+  scene.render.seed = 1001;
+  const Image a = render(scene, options(scene, 2)).value().image;
+  scene.render.seed = 1002;
+  const Image b = render(scene, options(scene, 2)).value().image;
+  double squared = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = double(luminance(a.pixels[i])) - double(luminance(b.pixels[i]));
+    squared += d * d;
+  }
+  const double pixelVariance = squared / double(a.pixels.size()) / 2.0;
+  const double meanError = std::sqrt(pixelVariance / double(a.pixels.size()));
+  ASSERT_GT(meanError, 0.0);
+  scene.render.seed = 42;
+  std::vector<double> means;
+  for (const SamplerKind sampler : {SamplerKind::Independent, SamplerKind::Stratified, SamplerKind::Sobol}) {
+    scene.render.sampler = sampler;
+    means.push_back(meanOf(render(scene, options(scene, 2)).value().image));
+  }
+  // The PCG samplers' noise bounds the difference; Sobol's is lower.
+  const double bound = 5.0 * std::sqrt(2.0) * meanError;
+  EXPECT_NEAR(means[0], means[1], bound);
+  EXPECT_NEAR(means[0], means[2], bound);
+  EXPECT_NEAR(means[1], means[2], bound);
+  EXPECT_GT(means[2], 10.0 * bound) << "the room is lit";
 }
 
 // 65536 x 32768 pixels need about 90 GiB of film: refused before the scene is

@@ -45,6 +45,7 @@ struct RenderArgs {
   std::optional<std::string> toneMap;
   std::optional<float> adaptive;
   std::optional<std::string> fresnel;
+  std::optional<std::string> sampler;
   std::optional<float> ambient;
   std::optional<int> lightSamples;
   std::string crop;
@@ -70,6 +71,7 @@ void applyOverrides(const RenderArgs& a, RenderSettings& s) {
   if (a.toneMap) s.toneMap = parseChecked<ToneMap>(*a.toneMap);
   if (a.adaptive) s.adaptiveThreshold = *a.adaptive;
   if (a.fresnel) s.fresnel = parseChecked<FresnelMode>(*a.fresnel);
+  if (a.sampler) s.sampler = parseChecked<SamplerKind>(*a.sampler);
   if (a.ambient) s.ambient = *a.ambient;
   if (a.lightSamples) s.lightSamples = *a.lightSamples;
 }
@@ -183,6 +185,11 @@ int runRender(const RenderArgs& a, bool verbose) {
   if (a.device == "cuda") {
     // The wavefront renderer (cuda/wavefront.h). No device, a build without
     // CUDA or a scene it does not render yet is one message naming --device cpu.
+    // The wavefront draws the stratified sampler's PCG streams, so that its images are the CPU's.
+    if (options.settings.sampler != SamplerKind::Stratified)
+      return reportError("the sampler is " + std::string(settingName(options.settings.sampler)) +
+                         "; --device cuda samples only as --sampler stratified does (the default) yet: use that, "
+                         "or --device cpu");
     cuda::GpuRenderOptions gpu;
     gpu.gpus = a.gpus;
     // The same stages in loops on this CPU: how a machine without a GPU
@@ -279,6 +286,10 @@ Runner addRenderCommand(CLI::App& app) {
                   note("whitted: pixels whose samples' contrast exceeds THRESHOLD get up to 4x the samples; 0 = off",
                        defaults.adaptiveThreshold))
       ->check(within(limits::kAdaptive));
+  cmd->add_option("--sampler", args->sampler,
+                  note("Where pixel samples' numbers come from: " + settingNameList<SamplerKind>(" or "),
+                       settingName(defaults.sampler)))
+      ->check(oneOf<SamplerKind>());
   cmd->add_option("--fresnel", args->fresnel,
                   note("whitted: " + settingNameList<FresnelMode>(" or ") + " Fresnel weights", settingName(defaults.fresnel)))
       ->check(oneOf<FresnelMode>());
