@@ -4,6 +4,7 @@
 // the enumerations' values, as files and flags spell them, are
 // engine/setting_names.h's.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace penumbra {
@@ -29,7 +30,7 @@ struct RenderSettings {
   std::string integrator = "raycast";
   float minWeight = 0.001f;  // ray-tree branches below this throughput are not traced
   int lightSamples = 1;      // shadow rays per area light per shading point
-  SamplerKind sampler = SamplerKind::Stratified;
+  std::optional<SamplerKind> sampler;  // unset: the integrator's own (samplerOf)
   FilterKind filter = FilterKind::Gaussian;
   float filterRadius = 1.5f;  // pixels
   float exposure = 0.0f;      // stops, applied when writing display-referred images
@@ -38,6 +39,15 @@ struct RenderSettings {
   FresnelMode fresnel = FresnelMode::Exact;  // whitted
   float adaptiveThreshold = 0.0f;  // whitted: contrast above which a pixel gets more samples; 0 = off
 };
+
+/// The sampler a render takes: the one asked for, else the integrator's
+/// default. `path` takes sobol, which reaches its error in less time
+/// (bench/samplers.md); the others take stratified, the draws the GPU
+/// wavefront makes, so that CPU and GPU images of raycast and whitted agree.
+inline SamplerKind samplerOf(const RenderSettings& s) {
+  if (s.sampler) return *s.sampler;
+  return s.integrator == "path" ? SamplerKind::Sobol : SamplerKind::Stratified;
+}
 
 struct RadiositySettings {
   double maxElementArea = 0.0;   // scene units^2; 0 means "no subdivision by area"

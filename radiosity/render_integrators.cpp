@@ -83,7 +83,7 @@ class RadiosityDisplayIntegrator final : public Integrator {
     for (int y = tile.rect.y0; y < tile.rect.y1; ++y)
       for (int x = tile.rect.x0; x < tile.rect.x1; ++x)
         for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
-          PixelSampler sampler(context.settings.sampler, context.settings.seed,
+          PixelSampler sampler(context.sampler, context.settings.seed,
                                std::uint32_t(y) * width + std::uint32_t(x), s, spp);
           const CameraSample c = cameraSample(*context.camera, *context.filter, x, y, s, spp, sampler);
           RayHit hit;

@@ -112,7 +112,7 @@ std::uint64_t AovTile::addSamples(const RenderContext& context, std::uint32_t sa
       const std::size_t i = index(x, y);
       for (std::uint32_t s = sampleBegin; s < sampleEnd; ++s) {
         // The integrators' camera ray of this sample: the same sampler, the same first draws.
-        PixelSampler sampler(context.settings.sampler, context.settings.seed, std::uint32_t(y) * width + std::uint32_t(x),
+        PixelSampler sampler(context.sampler, context.settings.seed, std::uint32_t(y) * width + std::uint32_t(x),
                              s, context.samplesPerPixel);
         const CameraSample c =
             cameraSample(*context.camera, *context.filter, x, y, s, context.samplesPerPixel, sampler);

@@ -6,7 +6,7 @@
 //
 // The contract that keeps renders reproducible: every random number of pixel
 // sample s of pixel (x, y) comes from its PixelSampler (raytrace/pixel_sampler.h:
-// settings.sampler, seed, y * width + x, s, samplesPerPixel), whose first two
+// sampler, seed, y * width + x, s, samplesPerPixel), whose first two
 // 2D draws are the camera's (raytrace/camera_sample.h), or from that
 // sampler's PCG stream; and each pixel's samples are added to the tile in
 // order of s.
@@ -50,6 +50,7 @@ struct RenderContext {
   const Filter* filter;
   RenderSettings settings;
   std::uint32_t samplesPerPixel;  // settings.spp rounded up to a square
+  SamplerKind sampler = SamplerKind::Stratified;  // samplerOf(settings)
   /// Set by the hybrid integrator for the Whitted tracer it wraps; null otherwise.
   const IndirectDiffuse* indirectDiffuse = nullptr;
   /// RenderOptions::showProgress, for integrators whose prepare() is long

@@ -37,20 +37,40 @@ PN_HOST_DEVICE inline std::uint32_t sobolDimension1(std::uint32_t index) {
   return x;
 }
 
+/// A 32-bit mixer (Wellons' lowbias32 constants): cheap, and each output bit
+/// depends on every input bit.
+PN_HOST_DEVICE inline std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
 /// Owen's nested uniform scramble of the top 24 bits (all a float in [0, 1)
 /// keeps): digit k is flipped by a hash of the seed and the k digits above
 /// it, so points that share a prefix share its flips and every elementary
-/// interval maps onto one of the same size. The low 8 bits are cleared.
-PN_HOST_DEVICE inline std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed) {
-  std::uint32_t out = 0u;
-  for (int level = 0; level < 24; ++level) {
-    const int bit = 31 - level;
+/// interval maps onto one of the same size. Below `depth` digits the rest
+/// are flipped together, by one hash of the seed and the depth-digit prefix:
+/// once a point set's points sit one to an interval of that depth (2^depth
+/// points of a net), that is the same distribution as flipping each digit on
+/// its own, for depth + 1 hashes instead of 24. The low 8 bits are cleared.
+PN_HOST_DEVICE inline std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed, int depth = 24) {
+  if (depth > 24) depth = 24;
+  const std::uint32_t key = hash32(seed ^ 0x68e31da4u);
+  std::uint32_t flips = 0u;
+  for (int level = 0; level < depth; ++level) {
     // The digits above this one, with a marker bit that tells the level apart.
-    const std::uint32_t prefix = level == 0 ? 1u : ((v >> (bit + 1)) | (1u << level));
-    const std::uint64_t h = mix64((std::uint64_t(seed) << 32) | prefix);
-    out |= (((v >> bit) ^ std::uint32_t(h >> 63)) & 1u) << bit;
+    const std::uint32_t prefix = level == 0 ? 1u : ((v >> (32 - level)) | (1u << level));
+    flips |= (hash32(prefix + key) >> 31) << (31 - level);
   }
-  return out;
+  if (depth < 24) {
+    const std::uint32_t prefix = depth == 0 ? 1u : ((v >> (32 - depth)) | (1u << depth));
+    const std::uint32_t below = (0xffffffffu >> depth) & 0xffffff00u;
+    flips |= hash32(hash32(prefix + key) ^ 0x9e3779b9u) & below;
+  }
+  return (v ^ flips) & 0xffffff00u;
 }
 
 /// Element i of a seeded permutation of [0, n): a bijection of the

@@ -69,7 +69,7 @@ void PathIntegrator::renderTile(const TileContext& tile, TileBuffer& out) const 
     for (int bx = r.x0; bx < r.x1; bx += 4) {
       const PixelBlock block(bx, by, r);
       for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
-        CameraPacket camera(*context.camera, *context.filter, context.settings.sampler, context.settings.seed,
+        CameraPacket camera(*context.camera, *context.filter, context.sampler, context.settings.seed,
                             int(width), block, s, context.samplesPerPixel);
         RayHit hits[16];
         context.embree->intersect16(camera.rays, block.inside, hits, Coherence::Coherent);

@@ -32,7 +32,8 @@ class PixelSampler {
         rng_(pixelSampleRng(seed, pixel, index)),
         key_(mix64(seed ^ mix64(0x5bd1e9955bd1e995ULL ^ pixel))),
         index_(index),
-        count_(count) {}
+        count_(count),
+        depth_(scrambleDepth(count)) {}
 
   SamplerKind kind() const { return kind_; }
   /// The PCG stream of this sample, for draws that are not the sampler's dimensions.
@@ -42,7 +43,7 @@ class PixelSampler {
     if (kind_ != SamplerKind::Sobol) return rng_.nextFloat();
     const std::uint64_t h = dimensionHash();
     const std::uint32_t i = sequenceIndex(h);
-    return fixedToFloat(owenScramble(sobolDimension0(i), std::uint32_t(mix64(h) >> 32)));
+    return fixedToFloat(owenScramble(sobolDimension0(i), std::uint32_t(mix64(h) >> 32), depth_));
   }
 
   Vec2 next2D() {
@@ -54,11 +55,18 @@ class PixelSampler {
     const std::uint64_t h = dimensionHash();
     const std::uint32_t i = sequenceIndex(h);
     const std::uint64_t scramble = mix64(h);
-    return Vec2(fixedToFloat(owenScramble(sobolDimension0(i), std::uint32_t(scramble))),
-                fixedToFloat(owenScramble(sobolDimension1(i), std::uint32_t(scramble >> 32))));
+    return Vec2(fixedToFloat(owenScramble(sobolDimension0(i), std::uint32_t(scramble), depth_)),
+                fixedToFloat(owenScramble(sobolDimension1(i), std::uint32_t(scramble >> 32), depth_)));
   }
 
  private:
+  /// Digits scrambled one by one: enough for the samples of a pixel to sit
+  /// one to an interval in each coordinate (owenScramble), plus two.
+  static int scrambleDepth(std::uint32_t count) {
+    int bits = 0;
+    while (bits < 24 && (std::uint64_t(1) << bits) < count) ++bits;
+    return bits + 2;
+  }
   std::uint64_t dimensionHash() { return mix64(key_ + 0x9e3779b97f4a7c15ULL * ++dimension_); }
   /// The sequence point this sample takes in the current dimension: its
   /// index permuted within its block of `count` (samples past count, which
@@ -71,6 +79,7 @@ class PixelSampler {
   Pcg32 rng_;
   std::uint64_t key_ = 0;
   std::uint32_t index_ = 0, count_ = 1;
+  int depth_ = 2;
   std::uint32_t dimension_ = 0;
 };
 

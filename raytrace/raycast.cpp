@@ -47,7 +47,7 @@ void RaycastIntegrator::renderBlock(const TileContext& tile, int bx, int by, Til
   const bool* inside = block.inside;
 
   for (std::uint32_t s = tile.sampleBegin; s < tile.sampleEnd; ++s) {
-    CameraPacket camera(*context.camera, *context.filter, context.settings.sampler, context.settings.seed, width, block,
+    CameraPacket camera(*context.camera, *context.filter, context.sampler, context.settings.seed, width, block,
                         s, context.samplesPerPixel);
     // The light samples draw from each sample's PCG stream, positioned after the camera's draws.
     Pcg32 rngs[16];

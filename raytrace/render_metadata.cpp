@@ -28,7 +28,7 @@ ImageMetadata renderMetadata(const Scene& scene, const RenderOptions& options, c
   add("penumbra:spp_rendered", std::to_string(squareSampleCount(s.spp)));
   add("penumbra:max_depth", std::to_string(s.maxDepth));
   add("penumbra:light_samples", std::to_string(s.lightSamples));
-  add("penumbra:sampler", std::string(settingName(s.sampler)));
+  add("penumbra:sampler", std::string(settingName(samplerOf(s))));
   add("penumbra:min_weight", fmt::format("{:g}", s.minWeight));
   add("penumbra:filter", fmt::format("{} {:g}", settingName(s.filter), s.filterRadius));
   add("penumbra:fov_y_degrees", fmt::format("{:g}", scene.camera.fovY * 180.0f / kPi));

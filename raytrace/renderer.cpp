@@ -208,6 +208,7 @@ Result<RenderOutput> renderChecked(const Scene& scene, const RenderOptions& opti
     const CameraFrame camera(scene.camera);
     RenderContext context{&scene, &embree, &areaLights, &camera, &filter.value(), settings,
                           squareSampleCount(settings.spp)};
+    context.sampler = samplerOf(settings);
     context.showProgress = options.showProgress;
     context.cancel = options.cancel;
     if (Status s = integrator.prepare(context, stats); !s) {

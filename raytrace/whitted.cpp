@@ -175,7 +175,7 @@ void WhittedIntegrator::traceSamples(const RenderContext& context, const Block& 
     radiance[i] = Rgb(0.0f);
     if (!active[i]) continue;
     ++lanes;
-    PixelSampler sampler(context.settings.sampler, context.settings.seed,
+    PixelSampler sampler(context.sampler, context.settings.seed,
                          std::uint32_t(block.py[i]) * width + std::uint32_t(block.px[i]), s, count);
     const CameraSample c =
         cameraSample(*context.camera, *context.filter, block.px[i], block.py[i], s % count, count, sampler);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -88,6 +89,25 @@ TEST(RenderCommand, DeviceCudaRendersOrSaysToUseTheCpu) {
   EXPECT_EQ(j["rays"]["primary"].get<double>(), 512.0 * 512.0);
   EXPECT_GT(j["gpu"]["kernel_ms"]["trace_primary"].get<double>(), 0.0);
   EXPECT_TRUE(readImage(out).ok());
+}
+
+TEST(RenderCommand, DeviceCudaRefusesSamplersItDoesNotDraw) {
+  // The GPU draws as the stratified sampler does; another is one message
+  // naming the ways out, before any work, even where the GPU stages would run.
+  TempDir dir("cuda-sampler");
+  const auto out = dir / "cornell.pfm";
+  ::setenv("PENUMBRA_GPU_BACKEND", "host", 1);  // the GPU's stages on this CPU: they would render
+  CliResult r = runCli("render " + sourcePath("scenes/cornell-box.json") + " -o " + out.string() +
+                       " --integrator raycast --spp 1 --sampler sobol --device cuda -q");
+  ::unsetenv("PENUMBRA_GPU_BACKEND");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.output.find("--sampler stratified"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--device cpu"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // An unknown sampler lists the known ones.
+  CliResult bad = runCli("render " + sourcePath("scenes/cornell-box.json") + " -o " + out.string() + " --sampler halton");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.output.find("sobol"), std::string::npos) << bad.output;
 }
 
 TEST(RenderCommand, MissingSceneFileFailsWithItsName) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -597,26 +598,31 @@ TEST(SceneLoader, SceneFormatDocumentsTheLoadersKeys) {
         << key << " is accepted but not in docs/scene-format.md";
 }
 
-/// The schema's enum and default of a setting against its name table.
+/// The schema's enum and default of a setting against its name table; no
+/// default where the setting's depends on others.
 template <class Enum>
-void expectSchemaNames(const nlohmann::json& property, Enum defaultValue) {
+void expectSchemaNames(const nlohmann::json& property, std::optional<Enum> defaultValue) {
   std::vector<std::string> listed;
   for (const auto& name : property["enum"]) listed.push_back(name.get<std::string>());
   const auto names = settingNames<Enum>();
   EXPECT_EQ(listed, std::vector<std::string>(names.begin(), names.end()));
-  EXPECT_EQ(property["default"], std::string(settingName(defaultValue)));
+  if (defaultValue)
+    EXPECT_EQ(property["default"], std::string(settingName(*defaultValue)));
+  else
+    EXPECT_FALSE(property.contains("default"));
 }
 
 TEST(SceneLoader, SchemaNamesTheSettingsChoices) {
   const nlohmann::json schema = readSchema();
   const nlohmann::json& render = schema["$defs"]["render"]["properties"];
   const nlohmann::json& radiosity = schema["$defs"]["radiosity"]["properties"];
-  expectSchemaNames(render["filter"]["properties"]["type"], RenderSettings{}.filter);
-  expectSchemaNames(render["tone_map"], RenderSettings{}.toneMap);
-  expectSchemaNames(render["fresnel"], RenderSettings{}.fresnel);
+  expectSchemaNames(render["filter"]["properties"]["type"], std::optional(RenderSettings{}.filter));
+  expectSchemaNames(render["tone_map"], std::optional(RenderSettings{}.toneMap));
+  expectSchemaNames(render["fresnel"], std::optional(RenderSettings{}.fresnel));
+  // The sampler's default depends on the integrator (samplerOf): the schema names none.
   expectSchemaNames(render["sampler"], RenderSettings{}.sampler);
-  expectSchemaNames(radiosity["form_factors"], RadiositySettings{}.formFactors);
-  expectSchemaNames(radiosity["solver"], RadiositySettings{}.solver);
+  expectSchemaNames(radiosity["form_factors"], std::optional(RadiositySettings{}.formFactors));
+  expectSchemaNames(radiosity["solver"], std::optional(RadiositySettings{}.solver));
 }
 
 }  // namespace

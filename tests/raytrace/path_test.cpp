@@ -91,11 +91,13 @@ TEST(Path, WhiteFurnaceConvergesToEmissionOverOneMinusRho) {
   }
 }
 
-TEST(Path, ErrorFallsAsOneOverSquareRootOfSpp) {
-  // Least-squares slope of log RMSE against log spp; exact radiance 2 L_e.
+/// Least-squares slope of log RMSE against log spp in the furnace; exact radiance 2 L_e.
+double furnaceErrorSlope(SamplerKind sampler) {
   std::vector<double> xs, ys;
   for (const int spp : {1, 4, 16, 64}) {
-    const PixelStats s = pixelStats(renderOrDie(furnace(0.5f, 1.0f, spp, 32)), 2.0);
+    Scene scene = furnace(0.5f, 1.0f, spp, 32);
+    scene.render.sampler = sampler;
+    const PixelStats s = pixelStats(renderOrDie(scene), 2.0);
     xs.push_back(std::log(double(spp)));
     ys.push_back(std::log(s.rmse));
   }
@@ -103,7 +105,15 @@ TEST(Path, ErrorFallsAsOneOverSquareRootOfSpp) {
   for (std::size_t i = 0; i < xs.size(); ++i) mx += xs[i] / double(xs.size()), my += ys[i] / double(xs.size());
   double sxy = 0, sxx = 0;
   for (std::size_t i = 0; i < xs.size(); ++i) sxy += (xs[i] - mx) * (ys[i] - my), sxx += (xs[i] - mx) * (xs[i] - mx);
-  EXPECT_NEAR(sxy / sxx, -0.5, 0.08);
+  return sxy / sxx;
+}
+
+TEST(Path, ErrorFallsAsOneOverSquareRootOfSpp) {
+  // The PCG streams: Monte Carlo's rate. (The furnace is uniform, so the
+  // stratified film positions change nothing.)
+  EXPECT_NEAR(furnaceErrorSlope(SamplerKind::Stratified), -0.5, 0.08);
+  // The Sobol sampler (the path tracer's default) falls at least as fast.
+  EXPECT_LT(furnaceErrorSlope(SamplerKind::Sobol), -0.5 + 0.08);
 }
 
 /// A grey floor (y = 0) seen from above at an angle, lit by what `light`

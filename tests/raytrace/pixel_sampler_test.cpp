@@ -85,12 +85,18 @@ TEST(Sobol, FirstPowerOfTwoPointsAreStratifiedInEveryElementaryInterval) {
 TEST(Sobol, OwenScramblingKeepsTheNetAndIsAFunctionOfItsSeed) {
   for (const std::uint32_t seed : {0u, 1u, 0xdeadbeefu, 0x7fffffffu}) {
     for (int k = 0; k <= 12; ++k) {
-      std::vector<std::uint32_t> xs, ys;
-      for (std::uint32_t i = 0; i < (1u << k); ++i) {
-        xs.push_back(owenScramble(sobolDimension0(i), seed));
-        ys.push_back(owenScramble(sobolDimension1(i), seed ^ 0x51ed270bu));
+      // Digit by digit all the way, and only as deep as the points need.
+      for (const int depth : {24, k + 2, k}) {
+        std::vector<std::uint32_t> xs, ys;
+        std::set<std::uint32_t> distinct;
+        for (std::uint32_t i = 0; i < (1u << k); ++i) {
+          xs.push_back(owenScramble(sobolDimension0(i), seed, depth));
+          ys.push_back(owenScramble(sobolDimension1(i), seed ^ 0x51ed270bu, depth));
+          distinct.insert(xs.back());
+        }
+        EXPECT_TRUE(isNet(xs, ys, k)) << "seed " << seed << ", 2^" << k << " points, depth " << depth;
+        EXPECT_EQ(distinct.size(), xs.size());
       }
-      EXPECT_TRUE(isNet(xs, ys, k)) << "seed " << seed << ", 2^" << k << " points";
     }
   }
   // The same seed gives the same bits; another seed moves the points.
@@ -102,6 +108,11 @@ TEST(Sobol, OwenScramblingKeepsTheNetAndIsAFunctionOfItsSeed) {
     EXPECT_EQ(owenScramble(v, 42u) & 0xffu, 0u);  // 24 bits: what a float keeps
   }
   EXPECT_GT(moved, 200);
+  // The digits below the depth move too (flipped together, not left alone).
+  int lowMoved = 0;
+  for (std::uint32_t i = 0; i < 256; ++i)
+    lowMoved += (owenScramble(sobolDimension0(i), 42u, 8) & 0x00ffff00u) != (sobolDimension0(i) & 0x00ffff00u) ? 1 : 0;
+  EXPECT_GT(lowMoved, 200);
   // Nested: values that share their top d digits share them after scrambling
   // as well, and values that differ in digit d still differ there.
   for (std::uint32_t i = 0; i < 1000; ++i) {
@@ -115,18 +126,21 @@ TEST(Sobol, OwenScramblingKeepsTheNetAndIsAFunctionOfItsSeed) {
 }
 
 TEST(Sobol, ScrambledPointsAreUniform) {
-  // Over many seeds, one fixed point's scrambled value is uniform: its mean and
-  // the share below 1/4 match within 5 standard errors.
+  // Over many seeds, one fixed point's scrambled value is uniform, even with
+  // only 3 digits scrambled one by one: its mean, the share below 1/4 and the
+  // share in the finest digits' lower half match within 5 standard errors.
   const int n = 20000;
   double sum = 0.0;
-  int below = 0;
+  int below = 0, lowHalf = 0;
   for (int s = 0; s < n; ++s) {
-    const float u = fixedToFloat(owenScramble(sobolDimension0(3), std::uint32_t(mix64(std::uint64_t(s)))));
+    const float u = fixedToFloat(owenScramble(sobolDimension0(3), std::uint32_t(mix64(std::uint64_t(s))), 3));
     ASSERT_GE(u, 0.0f);
     ASSERT_LT(u, 1.0f);
     sum += u;
     below += u < 0.25f ? 1 : 0;
+    lowHalf += std::fmod(double(u) * 65536.0, 1.0) < 0.5 ? 1 : 0;
   }
+  EXPECT_NEAR(double(lowHalf) / n, 0.5, 5.0 * std::sqrt(0.25 / n));
   EXPECT_NEAR(sum / n, 0.5, 5.0 * std::sqrt(1.0 / 12.0 / n));
   EXPECT_NEAR(double(below) / n, 0.25, 5.0 * std::sqrt(0.25 * 0.75 / n));
 }

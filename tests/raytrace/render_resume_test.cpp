@@ -13,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "engine/setting_names.h"
 #include "raytrace/renderer.h"
 #include "raytrace/test_scenes.h"
 
@@ -116,6 +117,10 @@ TEST(RendererResume, ContinuedRenderIsBitIdenticalWhereverItStopped) {
   for (const std::uint64_t stop : {std::uint64_t(1), pixels, 2 * pixels + 300, 5 * pixels, 9 * pixels + 1000,
                                    16 * pixels - 16 * 16 * 8}) {
     for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 1}, std::pair{2, 2}, std::pair{1, 2}, std::pair{2, 1}}) {
+      // One tile short of the end, a second thread may already be on the
+      // last tile when the stop is asked for, and finish the render: only
+      // one thread stops there for certain.
+      if (stop == 16 * pixels - 16 * 16 * 8 && stopThreads == 2) continue;
       const std::string what = "stopped after " + std::to_string(stop) + " samples at " + std::to_string(stopThreads) +
                                " threads, continued at " + std::to_string(resumeThreads);
       RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
@@ -126,24 +131,27 @@ TEST(RendererResume, ContinuedRenderIsBitIdenticalWhereverItStopped) {
   }
 }
 
-TEST(RendererResume, ASobolRenderContinuesBitIdentically) {
-  // The Sobol sampler's points depend on the sample index alone, so a
-  // continued render draws the same ones.
+TEST(RendererResume, EverySamplerContinuesBitIdentically) {
+  // The test above runs the path tracer's default, sobol; the PCG samplers'
+  // points too depend on the sample index alone.
   Scene scene = noisyRoom();
-  scene.render.sampler = SamplerKind::Sobol;
-  const Image reference = render(scene, options(scene, 2)).value().image;
-  const Image stratified = render(noisyRoom(), options(noisyRoom(), 2)).value().image;
-  ASSERT_NE(std::memcmp(reference.pixels.data(), stratified.pixels.data(), reference.pixels.size() * sizeof(Rgb)), 0)
-      << "the sampler changed nothing";
-  const std::uint64_t pixels = 50 * 40;
-  for (const std::uint64_t stop : {std::uint64_t(1), 2 * pixels + 300, 9 * pixels + 1000}) {
-    for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 2}, std::pair{2, 1}}) {
-      const std::string what = "sobol, stopped after " + std::to_string(stop) + " samples at " +
-                               std::to_string(stopThreads) + " threads, continued at " + std::to_string(resumeThreads);
-      RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
-      ASSERT_EQ(stopped.completion, Completion::Cancelled) << what;
-      ASSERT_TRUE(stopped.state.has_value()) << what;
-      expectSameBits(continued(scene, resumeThreads, *stopped.state), reference, what);
+  const Image sobol = render(scene, options(scene, 2)).value().image;
+  for (const SamplerKind sampler : {SamplerKind::Independent, SamplerKind::Stratified}) {
+    scene.render.sampler = sampler;
+    const Image reference = render(scene, options(scene, 2)).value().image;
+    ASSERT_NE(std::memcmp(reference.pixels.data(), sobol.pixels.data(), reference.pixels.size() * sizeof(Rgb)), 0)
+        << "the sampler changed nothing";
+    const std::uint64_t pixels = 50 * 40;
+    for (const std::uint64_t stop : {std::uint64_t(1), 2 * pixels + 300, 9 * pixels + 1000}) {
+      for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 2}, std::pair{2, 1}}) {
+        const std::string what = std::string(settingName(sampler)) + ", stopped after " + std::to_string(stop) +
+                                 " samples at " + std::to_string(stopThreads) + " threads, continued at " +
+                                 std::to_string(resumeThreads);
+        RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
+        ASSERT_EQ(stopped.completion, Completion::Cancelled) << what;
+        ASSERT_TRUE(stopped.state.has_value()) << what;
+        expectSameBits(continued(scene, resumeThreads, *stopped.state), reference, what);
+      }
     }
   }
 }
@@ -248,7 +256,7 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
   Scene other = scene;
   other.render.maxDepth = scene.render.maxDepth + 1;
   other.render.seed = 8;
-  other.render.sampler = SamplerKind::Sobol;
+  other.render.sampler = SamplerKind::Stratified;  // the path tracer's default is sobol
   other.render.exposure = 2.0f;  // the display's alone: no difference
   const Status s = checkSameRender(id, renderIdentity(other, options(other, 1)));
   ASSERT_FALSE(s.ok());
@@ -257,7 +265,7 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
             std::string::npos)
       << s.message();
   EXPECT_NE(s.message().find("seed: the checkpoint's is '7', this command's '8'"), std::string::npos) << s.message();
-  EXPECT_NE(s.message().find("sampler: the checkpoint's is 'stratified', this command's 'sobol'"), std::string::npos)
+  EXPECT_NE(s.message().find("sampler: the checkpoint's is 'sobol', this command's 'stratified'"), std::string::npos)
       << s.message();
   EXPECT_EQ(s.message().find("exposure"), std::string::npos) << s.message();
 

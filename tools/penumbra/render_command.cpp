@@ -186,8 +186,8 @@ int runRender(const RenderArgs& a, bool verbose) {
     // The wavefront renderer (cuda/wavefront.h). No device, a build without
     // CUDA or a scene it does not render yet is one message naming --device cpu.
     // The wavefront draws the stratified sampler's PCG streams, so that its images are the CPU's.
-    if (options.settings.sampler != SamplerKind::Stratified)
-      return reportError("the sampler is " + std::string(settingName(options.settings.sampler)) +
+    if (samplerOf(options.settings) != SamplerKind::Stratified)
+      return reportError("the sampler is " + std::string(settingName(samplerOf(options.settings))) +
                          "; --device cuda samples only as --sampler stratified does (the default) yet: use that, "
                          "or --device cpu");
     cuda::GpuRenderOptions gpu;
@@ -288,7 +288,7 @@ Runner addRenderCommand(CLI::App& app) {
       ->check(within(limits::kAdaptive));
   cmd->add_option("--sampler", args->sampler,
                   note("Where pixel samples' numbers come from: " + settingNameList<SamplerKind>(" or "),
-                       settingName(defaults.sampler)))
+                       "path: sobol, others: stratified"))
       ->check(oneOf<SamplerKind>());
   cmd->add_option("--fresnel", args->fresnel,
                   note("whitted: " + settingNameList<FresnelMode>(" or ") + " Fresnel weights", settingName(defaults.fresnel)))

@@ -19,6 +19,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -53,14 +54,22 @@ def main():
     parser.add_argument('--spp', type=int, nargs='+', default=[16, 64, 256, 1024])
     parser.add_argument('--reference-spp', type=int, default=16384)
     parser.add_argument('--threads', type=int, default=2)
+    parser.add_argument('--reference', help='the reference PFM: read if it exists (from an earlier run with the '
+                        'same scene, size and --reference-spp), else rendered and kept there')
     parser.add_argument('--out', help='markdown table to write (default: print)')
     args = parser.parse_args()
 
     lines = []
     with tempfile.TemporaryDirectory() as folder:
         start = time.time()
-        reference, ref_seconds = render(args, folder, 'stratified', args.reference_spp, 9001)
-        lines.append(f'reference: stratified, {args.reference_spp} spp, seed 9001, {ref_seconds:.1f} s')
+        if args.reference and os.path.exists(args.reference):
+            reference = read_pfm(args.reference).astype(np.float64)
+            lines.append(f'reference: {args.reference} (stratified, {args.reference_spp} spp, seed 9001)')
+        else:
+            reference, ref_seconds = render(args, folder, 'stratified', args.reference_spp, 9001)
+            if args.reference:
+                shutil.copyfile(os.path.join(folder, f'stratified-{args.reference_spp}-9001.pfm'), args.reference)
+            lines.append(f'reference: stratified, {args.reference_spp} spp, seed 9001, {ref_seconds:.1f} s')
         lines.append('')
         lines.append('| sampler | ' + ' | '.join(f'RMSE {s} spp' for s in args.spp) +
                      ' | slope | µs per sample (at each spp) |')
