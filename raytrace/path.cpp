@@ -8,7 +8,7 @@
 // below one.
 //
 //   setting       meaning here
-//   spp           paths per pixel (render.sampler: how they are spread)
+//   spp           paths per pixel (render.sampler: how they are spread; sobol unless told)
 //   maxDepth      bounces a path may take (set it high for a reference)
 //   lightSamples  ignored: one light sample per bounce
 //
