@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -99,7 +100,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
 "camera": {"eye": [1, 2, 3], "look_at": [1, 2, 0], "up": [0, 1, 0], "fov_y": 90, "resolution": [640, 480],
            "lens_radius": 0.1, "focus_distance": 2.5},
 "render": {"spp": 64, "max_depth": 3, "seed": 42, "integrator": "path", "min_weight": 0.01, "light_samples": 4,
-           "filter": {"type": "mitchell", "radius": 2}, "exposure": -1.5, "tone_map": "aces"},
+           "filter": {"type": "mitchell", "radius": 2}, "exposure": -1.5, "tone_map": "aces", "sampler": "sobol"},
 "radiosity": {"max_element_area": 100, "max_element_edge": 5, "tessellation_tolerance": 0.25, "form_factors": "raycast",
               "hemicube_resolution": 128,
               "raycast_samples": 32, "solver": "southwell", "tolerance": 1e-3, "max_iterations": 50}})";
@@ -122,6 +123,7 @@ TEST(SceneLoader, CameraAndSettingsAreRead) {
   EXPECT_FLOAT_EQ(s.render.filterRadius, 2.0f);
   EXPECT_FLOAT_EQ(s.render.exposure, -1.5f);
   EXPECT_EQ(s.render.toneMap, ToneMap::Aces);
+  EXPECT_EQ(s.render.sampler, SamplerKind::Sobol);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementArea, 100.0);
   EXPECT_DOUBLE_EQ(s.radiosity.maxElementEdge, 5.0);
   EXPECT_DOUBLE_EQ(s.radiosity.tessellationTolerance, 0.25);
@@ -596,25 +598,31 @@ TEST(SceneLoader, SceneFormatDocumentsTheLoadersKeys) {
         << key << " is accepted but not in docs/scene-format.md";
 }
 
-/// The schema's enum and default of a setting against its name table.
+/// The schema's enum and default of a setting against its name table; no
+/// default where the setting's depends on others.
 template <class Enum>
-void expectSchemaNames(const nlohmann::json& property, Enum defaultValue) {
+void expectSchemaNames(const nlohmann::json& property, std::optional<Enum> defaultValue) {
   std::vector<std::string> listed;
   for (const auto& name : property["enum"]) listed.push_back(name.get<std::string>());
   const auto names = settingNames<Enum>();
   EXPECT_EQ(listed, std::vector<std::string>(names.begin(), names.end()));
-  EXPECT_EQ(property["default"], std::string(settingName(defaultValue)));
+  if (defaultValue)
+    EXPECT_EQ(property["default"], std::string(settingName(*defaultValue)));
+  else
+    EXPECT_FALSE(property.contains("default"));
 }
 
 TEST(SceneLoader, SchemaNamesTheSettingsChoices) {
   const nlohmann::json schema = readSchema();
   const nlohmann::json& render = schema["$defs"]["render"]["properties"];
   const nlohmann::json& radiosity = schema["$defs"]["radiosity"]["properties"];
-  expectSchemaNames(render["filter"]["properties"]["type"], RenderSettings{}.filter);
-  expectSchemaNames(render["tone_map"], RenderSettings{}.toneMap);
-  expectSchemaNames(render["fresnel"], RenderSettings{}.fresnel);
-  expectSchemaNames(radiosity["form_factors"], RadiositySettings{}.formFactors);
-  expectSchemaNames(radiosity["solver"], RadiositySettings{}.solver);
+  expectSchemaNames(render["filter"]["properties"]["type"], std::optional(RenderSettings{}.filter));
+  expectSchemaNames(render["tone_map"], std::optional(RenderSettings{}.toneMap));
+  expectSchemaNames(render["fresnel"], std::optional(RenderSettings{}.fresnel));
+  // The sampler's default depends on the integrator (samplerOf): the schema names none.
+  expectSchemaNames(render["sampler"], RenderSettings{}.sampler);
+  expectSchemaNames(radiosity["form_factors"], std::optional(RadiositySettings{}.formFactors));
+  expectSchemaNames(radiosity["solver"], std::optional(RadiositySettings{}.solver));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "engine/setting_names.h"
 #include "raytrace/renderer.h"
 #include "raytrace/test_scenes.h"
 
@@ -133,6 +134,31 @@ TEST(RendererResume, ContinuedRenderIsBitIdenticalWhereverItStopped) {
   }
 }
 
+TEST(RendererResume, EverySamplerContinuesBitIdentically) {
+  // The test above runs the path tracer's default, sobol; the PCG samplers'
+  // points too depend on the sample index alone.
+  Scene scene = noisyRoom();
+  const Image sobol = render(scene, options(scene, 2)).value().image;
+  for (const SamplerKind sampler : {SamplerKind::Independent, SamplerKind::Stratified}) {
+    scene.render.sampler = sampler;
+    const Image reference = render(scene, options(scene, 2)).value().image;
+    ASSERT_NE(std::memcmp(reference.pixels.data(), sobol.pixels.data(), reference.pixels.size() * sizeof(Rgb)), 0)
+        << "the sampler changed nothing";
+    const std::uint64_t pixels = 50 * 40;
+    for (const std::uint64_t stop : {std::uint64_t(1), 2 * pixels + 300, 9 * pixels + 1000}) {
+      for (const auto& [stopThreads, resumeThreads] : {std::pair{1, 2}, std::pair{2, 1}}) {
+        const std::string what = std::string(settingName(sampler)) + ", stopped after " + std::to_string(stop) +
+                                 " samples at " + std::to_string(stopThreads) + " threads, continued at " +
+                                 std::to_string(resumeThreads);
+        RenderOutput stopped = stoppedAfter(scene, stopThreads, stop);
+        ASSERT_EQ(stopped.completion, Completion::Cancelled) << what;
+        ASSERT_TRUE(stopped.state.has_value()) << what;
+        expectSameBits(continued(scene, resumeThreads, *stopped.state), reference, what);
+      }
+    }
+  }
+}
+
 TEST(RendererResume, AHalfWayPassLeavesTilesWithDifferentSampleCounts) {
   // What the bit-identity above rests on: the tiles of a pass cut short keep
   // their own counts, and the continued render skips the pass only for those
@@ -233,6 +259,7 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
   Scene other = scene;
   other.render.maxDepth = scene.render.maxDepth + 1;
   other.render.seed = 8;
+  other.render.sampler = SamplerKind::Stratified;  // the path tracer's default is sobol
   other.render.exposure = 2.0f;  // the display's alone: no difference
   const Status s = checkSameRender(id, renderIdentity(other, options(other, 1)));
   ASSERT_FALSE(s.ok());
@@ -241,6 +268,8 @@ TEST(RendererResume, TheIdentityNamesEverySettingThatDiffers) {
             std::string::npos)
       << s.message();
   EXPECT_NE(s.message().find("seed: the checkpoint's is '7', this command's '8'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("sampler: the checkpoint's is 'sobol', this command's 'stratified'"), std::string::npos)
+      << s.message();
   EXPECT_EQ(s.message().find("exposure"), std::string::npos) << s.message();
 
   RenderOptions cropped = options(scene, 1);
