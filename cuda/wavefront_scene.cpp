@@ -5,6 +5,8 @@
 
 #include "cuda/wavefront_stages.h"
 #include "engine/render_checks.h"
+#include "engine/setting_names.h"
+#include "engine/settings.h"
 #include "shading/area_light_emitters.h"
 #include "shading/filter_table.h"
 
@@ -24,6 +26,11 @@ Status checkSupported(const Scene& scene, const RenderSettings& settings) {
       return Error{"--device cuda does not render image textures yet: material \"" +
                    (i < scene.materialNames.size() ? scene.materialNames[i] : std::to_string(i)) +
                    "\"; use --device cpu"};
+  // The wavefront draws the stratified sampler's PCG streams, so that its images are the CPU's.
+  if (samplerOf(settings) != SamplerKind::Stratified)
+    return Error{"the sampler is " + std::string(settingName(samplerOf(settings))) +
+                 "; --device cuda samples only as --sampler stratified does (the default) yet: use that, "
+                 "or --device cpu"};
   // The limits raytrace's render() checks, with its messages.
   if (Status s = checkRenderSettings(scene, settings); !s) return s;
   if (Status s = checkFilterRadius(settings.filter, settings.filterRadius); !s) return s;

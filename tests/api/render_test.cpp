@@ -101,3 +101,22 @@ TEST(ApiRender, CudaAovsAreTheCpusLayers) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ApiRender, CudaRefusesASamplerItDoesNotDraw) {
+  // The GPU draws as the stratified sampler does; an embedding program that
+  // asks for another gets the CLI's message, not an image of other samples.
+  const HostBackend host;
+  pa::Result<pa::Scene> scene =
+      pa::Scene::load(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell-box.json",
+                      {"camera.resolution=[16,16]", "render.integrator=raycast", "render.sampler=\"sobol\""});
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  pa::RenderOptions o;
+  o.device = pa::Device::Cuda;
+  pa::Result<pa::Image> image = pa::render(scene.value(), o);
+  ASSERT_FALSE(image.ok());
+  EXPECT_NE(image.message().find("--sampler stratified"), std::string::npos) << image.message();
+}
+
+}  // namespace

@@ -186,11 +186,6 @@ int runRender(const RenderArgs& a, bool verbose) {
   if (a.device == "cuda") {
     // The wavefront renderer (cuda/wavefront.h). No device, a build without
     // CUDA or a scene it does not render yet is one message naming --device cpu.
-    // The wavefront draws the stratified sampler's PCG streams, so that its images are the CPU's.
-    if (samplerOf(options.settings) != SamplerKind::Stratified)
-      return reportError("the sampler is " + std::string(settingName(samplerOf(options.settings))) +
-                         "; --device cuda samples only as --sampler stratified does (the default) yet: use that, "
-                         "or --device cpu");
     cuda::GpuRenderOptions gpu;
     gpu.gpus = a.gpus;
     // The same stages in loops on this CPU: how a machine without a GPU
