@@ -20,6 +20,23 @@ Vec3 aroundNormal(const Vec3& local, const Vec3& n) {
   return local.x * t + local.y * b + local.z * n;
 }
 
+/// A point of an element's bilinear map (a triangle: its last corner doubled)
+/// at (u, v) in [0, 1)^2, weighted by the map's Jacobian: strata of (u, v)
+/// then follow the element's edges on a grid mesh.
+struct WeightedPoint {
+  DVec3 point;
+  double weight;
+};
+
+WeightedPoint elementPoint(const RadiosityMesh& mesh, const Element& el, double u, double v) {
+  const DVec3 c0 = mesh.corner(el, 0), c1 = mesh.corner(el, 1), c2 = mesh.corner(el, 2);
+  const DVec3 c3 = el.vertexCount == 4 ? mesh.corner(el, 3) : c2;
+  const DVec3 p = (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
+  const double jacobian =
+      glm::length(glm::cross((1 - v) * (c1 - c0) + v * (c2 - c3), (1 - u) * (c3 - c0) + u * (c2 - c1)));
+  return {p, jacobian};
+}
+
 bool buried(const EmbreeScene& embree, const DVec3& p, const DVec3& n, double margin, Pcg32& rng) {
   constexpr int side = 4;
   static_assert(side * side == kOpenAreaRays);
@@ -74,20 +91,14 @@ std::vector<double> openFractions(const RadiosityMesh& mesh, const EmbreeScene& 
       constexpr int side = 8;
       static_assert(side * side == kOpenAreaPoints);
       Pcg32 rng(mix64(seed ^ mix64(e * 0xD1B54A32D192ED03ULL + 0x5F0A)), e);
-      // Strata of the element's bilinear map (a triangle: its last corner doubled), each point weighted by
-      // the map's Jacobian: on a grid mesh the strata follow the element's edges.
       const Element& el = mesh.elements[e];
-      const DVec3 c0 = mesh.corner(el, 0), c1 = mesh.corner(el, 1), c2 = mesh.corner(el, 2);
-      const DVec3 c3 = el.vertexCount == 4 ? mesh.corner(el, 3) : c2;
       double open = 0.0, total = 0.0;
       for (int a = 0; a < side; ++a)
         for (int b = 0; b < side; ++b) {
           const double u = (a + rng.nextFloat()) / side, v = (b + rng.nextFloat()) / side;
-          const DVec3 p = (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
-          const double jacobian =
-              glm::length(glm::cross((1 - v) * (c1 - c0) + v * (c2 - c3), (1 - u) * (c3 - c0) + u * (c2 - c1)));
-          total += jacobian;
-          if (!buried(embree, p, el.normal, margin, rng)) open += jacobian;
+          const WeightedPoint at = elementPoint(mesh, el, u, v);
+          total += at.weight;
+          if (!buried(embree, at.point, el.normal, margin, rng)) open += at.weight;
         }
       fraction[e] = total > 0.0 ? open / total : 1.0;
     }
@@ -104,15 +115,11 @@ std::vector<double> closedFractions(const RadiosityMesh& mesh, const EmbreeScene
       constexpr int side = 4, raySide = 4;
       Pcg32 rng(mix64(seed ^ mix64(e * 0x9E3779B97F4A7C15ULL + 0xC105ED)), e);
       const Element& el = mesh.elements[e];
-      const DVec3 c0 = mesh.corner(el, 0), c1 = mesh.corner(el, 1), c2 = mesh.corner(el, 2);
-      const DVec3 c3 = el.vertexCount == 4 ? mesh.corner(el, 3) : c2;
       double closed = 0.0, open = 0.0;
       for (int a = 0; a < side; ++a)
         for (int b = 0; b < side; ++b) {
           const double u = (a + rng.nextFloat()) / side, v = (b + rng.nextFloat()) / side;
-          const DVec3 p = (1 - u) * (1 - v) * c0 + u * (1 - v) * c1 + u * v * c2 + (1 - u) * v * c3;
-          const double jacobian =
-              glm::length(glm::cross((1 - v) * (c1 - c0) + v * (c2 - c3), (1 - u) * (c3 - c0) + u * (c2 - c1)));
+          const auto [p, jacobian] = elementPoint(mesh, el, u, v);
           const Vec3 origin(p + margin * el.normal), normal(el.normal);
           int front = 0, back = 0;
           for (int i = 0; i < raySide; ++i)
